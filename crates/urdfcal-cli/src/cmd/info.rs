@@ -145,24 +145,19 @@ struct TreeEntry<'a> {
 /// The link tree, depth first, children in file order, one tree per root link.
 fn link_tree(urdf: &Urdf) -> Vec<TreeEntry<'_>> {
     let mut out = Vec::new();
-    let mut stack: Vec<TreeEntry> = urdf
-        .root_links()
-        .into_iter()
-        .rev()
-        .map(|link| TreeEntry {
-            link,
+    for root in urdf.root_links() {
+        out.push(TreeEntry {
+            link: root,
             depth: 0,
             joint: None,
-        })
-        .collect();
-    while let Some(e) = stack.pop() {
-        let children = urdf.joints.iter().filter(|j| j.parent == e.link).rev();
-        stack.extend(children.map(|j| TreeEntry {
-            link: &j.child,
-            depth: e.depth + 1,
-            joint: Some(j),
-        }));
-        out.push(e);
+        });
+        urdf.walk(root, &mut |link, depth| {
+            out.push(TreeEntry {
+                link,
+                depth,
+                joint: urdf.parent_joint(link),
+            })
+        });
     }
     out
 }

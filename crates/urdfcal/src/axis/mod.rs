@@ -48,6 +48,7 @@ mod combine;
 mod error;
 pub mod orient;
 mod plane;
+pub mod sweeps;
 
 pub use circle::{fit_circle_2d, CircleFit};
 pub use combine::{
@@ -55,6 +56,7 @@ pub use combine::{
     CombinedAxis,
 };
 pub use error::AxisError;
+pub use sweeps::{fit_sweeps, measure_axes, orient_joints, JointAxis, JointMeasurement, SweepAxes, SweepError, SweepFit};
 pub use plane::{
     fit_plane, PlaneFit, PlaneMethod, RegressionInfo, COLLINEAR_TOLERANCE,
     REGRESSION_SINGULAR_CONDITION,
@@ -129,6 +131,46 @@ pub enum AxisWarning {
         /// Iterations done.
         iterations: usize,
     },
+}
+
+impl std::fmt::Display for AxisWarning {
+    /// The warning in words, angles in degrees.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            AxisWarning::RegressionNearlyVertical {
+                normal_z,
+                condition,
+            } => write!(
+                f,
+                "the plane is nearly vertical (|n_z| = {normal_z:.3}, condition number \
+                 {condition:.1e}): the regression plane's normal is unreliable; use the \
+                 total least-squares fit"
+            ),
+            AxisWarning::NonMonotonicSweep {
+                backward_steps,
+                largest,
+            } => write!(
+                f,
+                "{backward_steps} step(s) go against the sweep's direction (largest \
+                 {:.2} deg): are the rows ordered by increasing joint angle?",
+                largest.to_degrees()
+            ),
+            AxisWarning::SweepMismatch {
+                measured,
+                commanded,
+            } => write!(
+                f,
+                "the measured sweep ({:.2} deg about the fitted circle) differs from the \
+                 commanded one ({:.2} deg): check the units, the joint, or slipping",
+                measured.to_degrees(),
+                commanded.to_degrees()
+            ),
+            AxisWarning::CircleNotConverged { iterations } => write!(
+                f,
+                "the circle fit did not converge in {iterations} iterations"
+            ),
+        }
+    }
 }
 
 /// Result of [`fit_axis`] (metres, radians).

@@ -16,9 +16,9 @@
 //! (nearest the nominal branch) it round-trips. Positions do not affect directions, so
 //! the nominal translations may be used.
 
-use crate::model::Chain;
-use nalgebra::{DVector, Isometry3, Rotation3, Unit, Vector3};
-use serde::Serialize;
+use crate::model::{Chain, Params};
+use nalgebra::{Isometry3, Rotation3, Unit, Vector3};
+use serde::{Deserialize, Serialize};
 
 /// One measured axis: the joint (index in the chain), its direction in the world frame
 /// and the joint vector at which it was measured.
@@ -30,7 +30,7 @@ pub struct MeasuredAxis {
 }
 
 /// What the conversion did for one joint.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AxisCorrection {
     pub joint: String,
     /// Angle between the model's axis before correction and the measured one, radians.
@@ -72,10 +72,9 @@ pub enum OrientError {
 /// keep their orientation.
 pub fn orientations_from_axes(
     chain: &Chain,
-    params: &mut DVector<f64>,
+    params: &mut Params,
     measured: &[MeasuredAxis],
 ) -> Result<Vec<AxisCorrection>, OrientError> {
-    let layout = chain.layout();
     let dof = chain.dof();
     for (k, m) in measured.iter().enumerate() {
         if m.joint >= dof || m.q.len() != dof {
@@ -99,12 +98,11 @@ pub fn orientations_from_axes(
         let cj = &chain.joints[j];
         let kin = chain.kinematics(params.as_slice());
         kin.world_from_links(&m.q, &mut frames);
-        let parent = parent_link_index(chain, j);
+        let parent = chain.parent_link(j);
         let r_wp = frames[parent].rotation.to_rotation_matrix();
         let m_p = r_wp.inverse() * m.direction.into_inner();
         let r_nom = crate::urdf::rpy::rotation_from_rpy(&cj.origin.rpy);
-        let d = layout.dphi(j);
-        let dphi = Vector3::new(params[d], params[d + 1], params[d + 2]);
+        let dphi = params.dphi(j);
         let c = r_nom * Rotation3::new(dphi);
         let n_p = c * cj.axis.into_inner();
         let angle = n_p.angle(&m_p);
@@ -118,9 +116,7 @@ pub fn orientations_from_axes(
         let r_min = Rotation3::rotation_between(&n_p, &m_p).unwrap_or_else(Rotation3::identity);
         let c_new = r_min * c;
         let dphi_new = (r_nom.inverse() * c_new).scaled_axis();
-        for k in 0..3 {
-            params[d + k] = dphi_new[k];
-        }
+        params.set_dphi(j, &dphi_new);
         out.push(AxisCorrection {
             joint: cj.name.clone(),
             angle_rad: angle,
@@ -129,15 +125,4 @@ pub fn orientations_from_axes(
         });
     }
     Ok(out)
-}
-
-/// Index in `chain.links` of the parent link of movable joint `j`: the link at which
-/// joint `j`'s origin is expressed (after the fixed joints folded before it).
-pub fn parent_link_index(chain: &Chain, j: usize) -> usize {
-    let child = chain
-        .links
-        .iter()
-        .position(|l| l.after_joint == Some(j))
-        .expect("every movable joint has a child link on the chain");
-    child - 1
 }

@@ -52,6 +52,45 @@ pub enum PlaneMethod {
     Regression,
 }
 
+impl PlaneMethod {
+    /// Both methods.
+    pub const ALL: [PlaneMethod; 2] = [PlaneMethod::TotalLeastSquares, PlaneMethod::Regression];
+
+    /// The command-line spelling: `tls`, `regression`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlaneMethod::TotalLeastSquares => "tls",
+            PlaneMethod::Regression => "regression",
+        }
+    }
+
+    /// One line on the method.
+    pub fn description(self) -> &'static str {
+        match self {
+            PlaneMethod::TotalLeastSquares => {
+                "Total least squares (smallest singular vector of the centred points)"
+            }
+            PlaneMethod::Regression => {
+                "The paper's regression z = λ1 x + λ2 y + λ3 (degenerate for vertical planes)"
+            }
+        }
+    }
+}
+
+impl std::str::FromStr for PlaneMethod {
+    type Err = crate::names::ParseNameError;
+    /// `tls` or `regression`, case-insensitive.
+    fn from_str(s: &str) -> Result<PlaneMethod, Self::Err> {
+        crate::names::parse_name(s, "plane fit", &PlaneMethod::ALL, PlaneMethod::as_str)
+    }
+}
+
+impl std::fmt::Display for PlaneMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// Extra output of the regression method.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RegressionInfo {

@@ -49,6 +49,63 @@ impl PoseSet {
         &self.q[i * n..(i + 1) * n]
     }
 
+    /// The measurement σ of every pose (metres, per axis): the file's `sigma` column,
+    /// else `default` for every pose. The one place the default is applied.
+    pub fn sigmas(&self, default: f64) -> Vec<f64> {
+        match &self.sigma {
+            Some(s) => s.clone(),
+            None => vec![default; self.len()],
+        }
+    }
+
+    /// The σ of pose `i` (the file's, else `default`).
+    pub fn sigma_of(&self, i: usize, default: f64) -> f64 {
+        self.sigma.as_ref().map_or(default, |s| s[i])
+    }
+
+    /// Joint vectors without measurements (`lines` count from 0).
+    pub fn unmeasured(file: &str, joint_names: Vec<String>, q: Vec<f64>) -> PoseSet {
+        let n = if joint_names.is_empty() {
+            0
+        } else {
+            q.len() / joint_names.len()
+        };
+        PoseSet {
+            file: file.to_string(),
+            joint_names,
+            q,
+            measured: vec![Default::default(); n],
+            sigma: None,
+            truth: None,
+            lines: (0..n).collect(),
+            ignored_columns: vec![],
+        }
+    }
+
+    /// The poses `idx` (in that order), with their measurements, σ and lines.
+    pub fn subset(&self, idx: &[usize]) -> PoseSet {
+        let dof = self.dof();
+        PoseSet {
+            file: self.file.clone(),
+            joint_names: self.joint_names.clone(),
+            q: idx
+                .iter()
+                .flat_map(|&i| self.q[i * dof..(i + 1) * dof].iter().copied())
+                .collect(),
+            measured: idx.iter().map(|&i| self.measured[i]).collect(),
+            sigma: self
+                .sigma
+                .as_ref()
+                .map(|s| idx.iter().map(|&i| s[i]).collect()),
+            truth: self
+                .truth
+                .as_ref()
+                .map(|t| idx.iter().map(|&i| t[i]).collect()),
+            lines: idx.iter().map(|&i| self.lines[i]).collect(),
+            ignored_columns: vec![],
+        }
+    }
+
     /// Reads a poses file with measured positions (`x,y,z` required).
     pub fn read<R: std::io::Read>(
         reader: R,

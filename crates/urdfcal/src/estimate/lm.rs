@@ -142,7 +142,7 @@ impl Default for LmOptions {
 }
 
 /// Why the solver stopped. Not converging is a result, not an error.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub enum Termination {
     /// Converged: the trust radius fell below `xtol · ‖D x‖`.
@@ -242,7 +242,7 @@ pub struct LmReport {
 }
 
 /// Errors of [`solve`]: bad input, not failure to converge.
-#[derive(Debug, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum LmError {
     #[error("the problem has no parameters")]

@@ -14,11 +14,12 @@
 //! Every link on the path is recorded in [`Chain::links`] with the movable joint it
 //! hangs after and its constant transform from that joint's child link.
 
-use nalgebra::{DVector, Isometry3, Rotation3, Unit, Vector3};
+use nalgebra::{Isometry3, Rotation3, Unit, Vector3};
 
 use super::error::{ChainError, ModelError};
 use super::kinematics::Kinematics;
 use super::layout::Layout;
+use super::param_vector::Params;
 use super::so3;
 use crate::urdf::rpy::rpy_nearest;
 use crate::urdf::{JointKind, Limit, Origin, Urdf};
@@ -95,7 +96,7 @@ impl Chain {
                     file: file.clone(),
                     role,
                     link: link.to_string(),
-                    suggestions: close_names(link, urdf.links.iter().map(|l| l.name.as_str())),
+                    suggestions: crate::names::suggest(link, urdf.links.iter().map(|l| l.name.as_str())),
                 });
             }
         }
@@ -231,15 +232,32 @@ impl Chain {
 
     /// Full parameter vector at the nominal URDF with the given tool point (tip frame):
     /// origin translations = URDF xyz, orientation errors, offsets and base = 0.
-    pub fn nominal_params(&self, tool: Vector3<f64>) -> DVector<f64> {
-        let layout = self.layout();
-        let mut p = DVector::zeros(layout.len());
+    pub fn nominal_params(&self, tool: Vector3<f64>) -> Params {
+        let mut p = Params::zeros(self.layout());
         for (j, joint) in self.joints.iter().enumerate() {
-            p.fixed_rows_mut::<3>(layout.origin_xyz(j))
-                .copy_from(&joint.origin.xyz);
+            p.set_origin(j, &joint.origin.xyz);
         }
-        p.fixed_rows_mut::<3>(layout.tool()).copy_from(&tool);
+        p.set_tool(&tool);
         p
+    }
+
+    /// Index in [`Chain::links`] of the child link of movable joint `j` (the link that
+    /// hangs directly on it; every movable joint of a chain has one).
+    ///
+    /// # Panics
+    /// If `j >= self.dof()`.
+    pub fn child_link(&self, j: usize) -> usize {
+        assert!(j < self.dof(), "joint {j} of a chain of {} joints", self.dof());
+        self.links
+            .iter()
+            .position(|l| l.after_joint == Some(j))
+            .unwrap_or_else(|| unreachable!("Chain::new records the child link of every movable joint"))
+    }
+
+    /// Index in [`Chain::links`] of the parent link of movable joint `j`: the link at
+    /// which joint `j`'s origin is expressed (after the fixed joints folded before it).
+    pub fn parent_link(&self, j: usize) -> usize {
+        self.child_link(j) - 1
     }
 
     /// Precomputes everything that depends only on the parameters.
@@ -304,31 +322,6 @@ impl Chain {
     }
 }
 
-/// Up to three names close to `wanted`: containing it (or contained in it), or within
-/// an edit distance of about a third of its length.
-fn close_names<'a>(wanted: &str, names: impl Iterator<Item = &'a str>) -> Vec<String> {
-    let lower = wanted.to_lowercase();
-    let max_dist = (wanted.chars().count() / 3).max(2);
-    let mut scored: Vec<(usize, &str)> = names
-        .filter_map(|n| {
-            let nl = n.to_lowercase();
-            let d = strsim::levenshtein(&lower, &nl);
-            if d <= max_dist {
-                Some((d, n))
-            } else if !lower.is_empty() && (nl.contains(&lower) || lower.contains(&nl)) {
-                Some((max_dist + 1 + nl.len().abs_diff(lower.len()), n))
-            } else {
-                None
-            }
-        })
-        .collect();
-    scored.sort();
-    scored
-        .into_iter()
-        .take(3)
-        .map(|(_, n)| n.to_string())
-        .collect()
-}
 
 /// The error for a tip that cannot be reached from the base.
 fn no_path(urdf: &Urdf, base: &str, tip: &str) -> ChainError {
@@ -391,7 +384,7 @@ mod tests {
     #[test]
     fn close_names_suggest_the_nearest() {
         let names = ["left_hand_link", "right_hand_link", "left_hand", "base"];
-        let s = close_names("left_hnd_link", names.iter().copied());
+        let s = crate::names::suggest("left_hnd_link", names.iter().copied());
         assert_eq!(s[0], "left_hand_link");
     }
 }

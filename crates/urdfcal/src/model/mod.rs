@@ -37,18 +37,23 @@
 //! assert!((p - Vector3::new(1.0, 1.0, 0.0)).norm() < 1e-15);
 //! ```
 
+pub mod axis_jacobian;
 pub mod chain;
 pub mod error;
 pub mod jacobian;
 pub mod kinematics;
 pub mod layout;
+pub mod param_vector;
+pub mod patch;
 pub mod so3;
 pub(crate) mod trig;
 
+pub use axis_jacobian::AxisGeometry;
 pub use chain::{Chain, ChainJoint, ChainLink, Motion};
 pub use error::{ChainError, ModelError};
 pub use kinematics::Kinematics;
 pub use layout::Layout;
+pub use param_vector::{Params, ParamsLengthError};
 
 /// Base link of the default chain (the embedded Baxter's left arm).
 pub const BAXTER_LEFT_BASE: &str = "base";

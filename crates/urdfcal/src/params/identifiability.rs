@@ -186,7 +186,7 @@ pub struct IdentReport {
 }
 
 /// Errors of [`analyse`].
-#[derive(Debug, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum IdentError {
     #[error("{names} parameter names given for a Jacobian with {columns} columns")]

@@ -27,15 +27,17 @@
 //! assert_eq!(reg.groups(&groups), vec![6, 13, 14, 15]);
 //! ```
 
-// Identifiability analysis lives in `identifiability.rs` (another module's file).
 
 use std::fmt;
 use std::str::FromStr;
 
 use crate::model::{Chain, Layout, Motion};
+use serde::{Deserialize, Serialize};
 
-/// A family of parameters, selectable on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// A family of parameters, selectable on the command line. Serialised as its spelling
+/// (`"positions"`, ...).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Group {
     /// Origin translations `t_j` of the movable joints.
     Positions,
@@ -133,10 +135,14 @@ impl ParamKind {
     }
 }
 
-/// Unit of a parameter.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// Unit of a parameter. Serialised as its SI symbol (`"m"`, `"rad"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Unit {
+    /// Metres.
+    #[serde(rename = "m")]
     Metre,
+    /// Radians.
+    #[serde(rename = "rad")]
     Radian,
 }
 
@@ -267,5 +273,11 @@ impl Registry {
         self.params.iter().map(|p| p.name.as_str()).collect()
     }
 }
+pub mod fix;
 pub mod identifiability;
 pub mod scheme;
+pub mod selection;
+
+pub use crate::model::Params;
+pub use fix::{fix_order, fix_priority};
+pub use selection::{Selection, SelectError};

@@ -14,7 +14,7 @@ pub struct PoseErrors {
 }
 
 /// Summary statistics against the measurements and, when known, the truth.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct ErrorSummary {
     pub vs_measured: ErrorStats,
     pub vs_truth: Option<ErrorStats>,

@@ -1,4 +1,6 @@
-//! Error statistics and calibration reports.
+//! Error statistics, the noise floor and the estimation bound: the yardsticks of every
+//! report (the report of a calibration itself is assembled in
+//! [`crate::calibrate::report`]).
 //!
 //! The position error of a model at a pose is `e = p_model(q) − p_measured` (or against
 //! the noise-free truth when it is known). Statistics over poses are the mean, maximum,
@@ -15,12 +17,11 @@
 //!   [`expected_norm`]) averaged over the validation poses is the best mean error any
 //!   estimator can reach against the truth (against measurements, add σ² I).
 
-mod bound;
-pub mod calibration;
 mod errors;
+mod information;
 pub mod plot;
 mod stats;
 
-pub use bound::{estimation_bound, information_inverse, Bound};
+pub use information::{estimation_bound, Bound, Covariance, Information, BOUND_RANK_TOL};
 pub use errors::{ErrorSummary, PoseErrors};
 pub use stats::{expected_norm, noise_floor_mean, ErrorStats};

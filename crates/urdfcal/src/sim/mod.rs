@@ -18,15 +18,15 @@
 
 pub mod paper;
 mod sample;
-pub mod study;
 
-pub use sample::{sample_poses, sample_sweeps, uniform_joints};
+pub use sample::{joint_ranges, sample_poses, sample_sweeps, uniform_joints};
 
 use crate::data::{PoseSet, SweepSet};
 use crate::model::Chain;
 use crate::urdf::write::{patch, OriginEdit};
 use crate::urdf::{Origin, Urdf, UrdfError};
-use nalgebra::{DVector, Rotation3, Vector3};
+use crate::model::Params;
+use nalgebra::{Rotation3, Vector3};
 
 /// Which truth to simulate.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,6 +42,78 @@ pub enum Scenario {
         sigma_pos_m: f64,
         sigma_rot_rad: f64,
     },
+}
+
+impl Scenario {
+    /// The kind of truth, without its parameters.
+    pub fn kind(&self) -> ScenarioKind {
+        match self {
+            Scenario::PaperTable3 => ScenarioKind::PaperTable3,
+            Scenario::PaperTable1 => ScenarioKind::PaperTable1,
+            Scenario::Random { .. } => ScenarioKind::Random,
+        }
+    }
+}
+
+/// The kinds of [`Scenario`], as the command line names them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ScenarioKind {
+    /// [`Scenario::PaperTable3`].
+    PaperTable3,
+    /// [`Scenario::PaperTable1`].
+    PaperTable1,
+    /// [`Scenario::Random`].
+    Random,
+}
+
+impl ScenarioKind {
+    /// Every kind.
+    pub const ALL: [ScenarioKind; 3] = [
+        ScenarioKind::PaperTable3,
+        ScenarioKind::PaperTable1,
+        ScenarioKind::Random,
+    ];
+
+    /// The command-line spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ScenarioKind::PaperTable3 => "paper-table3",
+            ScenarioKind::PaperTable1 => "paper-table1",
+            ScenarioKind::Random => "random",
+        }
+    }
+
+    /// One line on the truth.
+    pub fn description(self) -> &'static str {
+        match self {
+            ScenarioKind::PaperTable3 => {
+                "The paper's Table 3 on Baxter's left arm (base -> left_wrist, tool point row 8)"
+            }
+            ScenarioKind::PaperTable1 => "Table 3 plus the paper's Table 1 orientations in the truth",
+            ScenarioKind::Random => {
+                "Random perturbations of the chosen chain (--sigma-pos-mm, --sigma-rot-mrad)"
+            }
+        }
+    }
+
+    /// Whether the scenario is one of the paper's (the embedded Baxter's left arm).
+    pub fn is_paper(self) -> bool {
+        self != ScenarioKind::Random
+    }
+}
+
+impl std::str::FromStr for ScenarioKind {
+    type Err = crate::names::ParseNameError;
+    /// The command-line spelling, case-insensitive.
+    fn from_str(s: &str) -> Result<ScenarioKind, Self::Err> {
+        crate::names::parse_name(s, "scenario", &ScenarioKind::ALL, ScenarioKind::as_str)
+    }
+}
+
+impl std::fmt::Display for ScenarioKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// Options of [`simulate`]. Defaults are the paper's study.
@@ -91,9 +163,9 @@ pub struct SimRobot {
     pub actual_text: String,
     pub chain: Chain,
     /// Full parameter vector of the nominal model (with the nominal tool point).
-    pub nominal_params: DVector<f64>,
+    pub nominal_params: Params,
     /// Full parameter vector of the true robot.
-    pub true_params: DVector<f64>,
+    pub true_params: Params,
 }
 
 /// A complete simulated data set.
@@ -196,7 +268,6 @@ pub fn random_robot(
     use rand_distr::{Distribution, StandardNormal};
     let chain = Chain::new(nominal, base, tip)?;
     let nominal_params = chain.nominal_params(tool);
-    let layout = chain.layout();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(4);
     let mut truth = nominal_params.clone();
@@ -204,17 +275,15 @@ pub fn random_robot(
         let z: f64 = StandardNormal.sample(&mut rng);
         s * z
     };
+    let mut gauss3 = |s: f64| Vector3::new(gauss(s), gauss(s), gauss(s));
     for j in 0..chain.dof() {
-        for k in 0..3 {
-            truth[layout.origin_xyz(j) + k] += gauss(sigma_pos_m);
-        }
-        for k in 0..3 {
-            truth[layout.dphi(j) + k] += gauss(sigma_rot_rad);
-        }
+        let t = truth.origin(j) + gauss3(sigma_pos_m);
+        truth.set_origin(j, &t);
+        let d = truth.dphi(j) + gauss3(sigma_rot_rad);
+        truth.set_dphi(j, &d);
     }
-    for k in 0..3 {
-        truth[layout.tool() + k] += gauss(sigma_pos_m);
-    }
+    let tool = truth.tool() + gauss3(sigma_pos_m);
+    truth.set_tool(&tool);
     let edits: Vec<OriginEdit> = chain
         .origins(truth.as_slice())
         .into_iter()
@@ -239,24 +308,18 @@ pub fn params_from_urdf(
     chain: &Chain,
     actual: &Urdf,
     tool: Vector3<f64>,
-) -> Result<DVector<f64>, SimError> {
-    let layout = chain.layout();
+) -> Result<Params, SimError> {
     let mut p = chain.nominal_params(tool);
     for (j, cj) in chain.joints.iter().enumerate() {
         let aj = actual.joint(&cj.name).ok_or_else(|| {
             SimError::Invalid(format!("{}: no joint '{}'", actual.file_name, cj.name))
         })?;
         let o: &Origin = &aj.origin;
-        for k in 0..3 {
-            p[layout.origin_xyz(j) + k] = o.xyz[k];
-        }
+        p.set_origin(j, &o.xyz);
         let rn = crate::urdf::rpy::rotation_from_rpy(&cj.origin.rpy);
         let ra = crate::urdf::rpy::rotation_from_rpy(&o.rpy);
         let d: Rotation3<f64> = rn.inverse() * ra;
-        let v = d.scaled_axis();
-        for k in 0..3 {
-            p[layout.dphi(j) + k] = v[k];
-        }
+        p.set_dphi(j, &d.scaled_axis());
     }
     for name in &chain.fixed_joints {
         let a = actual.joint(name).map(|j| j.origin);

@@ -107,11 +107,7 @@ pub fn sample_sweeps(
             )));
         }
         let centre = 0f64.clamp(lo + half, hi - half);
-        let child = chain
-            .links
-            .iter()
-            .position(|l| l.after_joint == Some(j))
-            .expect("every movable joint has a child link on the chain");
+        let child = chain.child_link(j);
         // A reflector `radius` off the axis (and 50 mm along it), in the child frame.
         let a = cj.axis.into_inner();
         let helper = if a.x.abs() < 0.9 {

@@ -141,11 +141,12 @@ pub struct Origin {
 }
 
 impl Origin {
-    /// `Trans(xyz) · Rz(yaw) · Ry(pitch) · Rx(roll)`.
+    /// `Trans(xyz) · Rz(yaw) · Ry(pitch) · Rx(roll)` (the rotation of
+    /// [`rpy::rotation_from_rpy`], the one owner of the URDF convention).
     pub fn isometry(&self) -> Isometry3<f64> {
         Isometry3::from_parts(
             Translation3::from(self.xyz),
-            UnitQuaternion::from_euler_angles(self.rpy.x, self.rpy.y, self.rpy.z),
+            UnitQuaternion::from_rotation_matrix(&rpy::rotation_from_rpy(&self.rpy)),
         )
     }
 }
@@ -207,6 +208,57 @@ impl Urdf {
     /// The joint whose child is `link`, if any.
     pub fn parent_joint(&self, link: &str) -> Option<&Joint> {
         self.joints.iter().find(|j| j.child == link)
+    }
+
+    /// The joints whose parent is `link`, in file order.
+    pub fn child_joints<'a>(&'a self, link: &'a str) -> impl Iterator<Item = &'a Joint> + 'a {
+        self.joints.iter().filter(move |j| j.parent == link)
+    }
+
+    /// Links in the subtree of `link` (without `link`), depth first in file order.
+    pub fn descendants(&self, link: &str) -> Vec<String> {
+        let mut out = Vec::new();
+        self.walk(link, &mut |l, _| out.push(l.to_string()));
+        out
+    }
+
+    /// Leaf links in the subtree of `link` (`link` itself when it has no child), depth
+    /// first in file order.
+    pub fn leaves_below(&self, link: &str) -> Vec<String> {
+        if self.child_joints(link).next().is_none() {
+            return vec![link.to_string()];
+        }
+        let mut out = Vec::new();
+        self.walk(link, &mut |l, _| {
+            if self.child_joints(l).next().is_none() {
+                out.push(l.to_string())
+            }
+        });
+        out
+    }
+
+    /// Visits every link below `link` depth first in file order, with its depth
+    /// (children of `link` at 1); a link met twice (a cycle) is not entered again.
+    pub fn walk<'a>(&'a self, link: &'a str, visit: &mut dyn FnMut(&'a str, usize)) {
+        let mut seen: Vec<&'a str> = vec![link];
+        let mut stack: Vec<(&'a str, usize)> = self
+            .child_joints(link)
+            .map(|j| (j.child.as_str(), 1))
+            .collect();
+        stack.reverse();
+        while let Some((l, depth)) = stack.pop() {
+            if seen.contains(&l) {
+                continue;
+            }
+            seen.push(l);
+            visit(l, depth);
+            let mut children: Vec<(&'a str, usize)> = self
+                .child_joints(l)
+                .map(|j| (j.child.as_str(), depth + 1))
+                .collect();
+            children.reverse();
+            stack.extend(children);
+        }
     }
 
     /// Links that are nobody's child.

@@ -114,7 +114,9 @@ fn find_joint<'a>(urdf: &'a Urdf, name: &str) -> Result<&'a Joint, UrdfError> {
     urdf.joint(name).ok_or_else(|| UrdfError::UnknownJoint {
         file: urdf.file_name.clone(),
         joint: name.to_string(),
-        suggestion: similar_name(name, urdf.joints.iter().map(|j| j.name.as_str())),
+        suggestion: crate::names::suggest(name, urdf.joints.iter().map(|j| j.name.as_str()))
+            .into_iter()
+            .next(),
     })
 }
 
@@ -331,25 +333,6 @@ fn apply(urdf: &Urdf, mut splices: Vec<Splice>) -> Result<String, UrdfError> {
     Ok(out)
 }
 
-/// The joint name nearest `name` (edit distance at most a third of its length, at
-/// least 2; a name that equals the other after a `prefix_` counts as distance 1), if
-/// any.
-fn similar_name<'a>(name: &str, names: impl Iterator<Item = &'a str>) -> Option<String> {
-    let limit = (name.chars().count() / 3).max(2);
-    let prefixed = |long: &str, short: &str| long.ends_with(&format!("_{short}"));
-    names
-        .map(|n| {
-            let d = if prefixed(name, n) || prefixed(n, name) {
-                1
-            } else {
-                strsim::levenshtein(name, n)
-            };
-            (d, n)
-        })
-        .filter(|(d, _)| *d <= limit)
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, n)| n.to_string())
-}
 
 /// The corrections file of `urdfcal apply --corrections C.json`, and the block a
 /// calibration report emits: absolute origins per joint, metres and radians.

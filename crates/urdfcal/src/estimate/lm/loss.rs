@@ -15,7 +15,7 @@
 use serde::Serialize;
 
 /// Robust loss applied per block (per pose) to `‖r_i‖ / σ`. The default is [`Loss::None`].
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub enum Loss {
     /// Plain least squares.
@@ -25,6 +25,55 @@ pub enum Loss {
     Huber(f64),
     /// Cauchy (Lorentzian): weight `1/(1 + u²/k²)`; outliers far beyond `k` are almost ignored.
     Cauchy(f64),
+}
+
+/// A loss that is not `none`, `huber:K` or `cauchy:K` with a positive `K`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("'{input}': {reason}")]
+#[non_exhaustive]
+pub struct ParseLossError {
+    /// What was given.
+    pub input: String,
+    /// What is wrong with it.
+    pub reason: &'static str,
+}
+
+impl std::str::FromStr for Loss {
+    type Err = ParseLossError;
+    /// `none`, `huber:K` or `cauchy:K` (`K` in standard deviations, e.g. `huber:2`).
+    fn from_str(s: &str) -> Result<Loss, ParseLossError> {
+        let err = |reason| ParseLossError {
+            input: s.to_string(),
+            reason,
+        };
+        if s.trim() == "none" {
+            return Ok(Loss::None);
+        }
+        let (kind, k) = s.split_once(':').ok_or_else(|| {
+            err("expected huber:K or cauchy:K (K in standard deviations, e.g. huber:2)")
+        })?;
+        let k: f64 = k
+            .trim()
+            .parse()
+            .ok()
+            .filter(|k: &f64| k.is_finite() && *k > 0.0)
+            .ok_or_else(|| err("K must be a positive number of standard deviations"))?;
+        match kind.trim() {
+            "huber" => Ok(Loss::Huber(k)),
+            "cauchy" => Ok(Loss::Cauchy(k)),
+            _ => Err(err("unknown loss; expected huber or cauchy")),
+        }
+    }
+}
+
+impl std::fmt::Display for Loss {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Loss::None => f.write_str("none"),
+            Loss::Huber(k) => write!(f, "huber:{k}"),
+            Loss::Cauchy(k) => write!(f, "cauchy:{k}"),
+        }
+    }
 }
 
 impl Loss {

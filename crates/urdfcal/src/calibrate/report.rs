@@ -1,22 +1,29 @@
 //! The JSON report of a calibration: every quantity in SI units.
+//!
+//! [`CalibrationReport`] serialises to the report `calibrate --report` writes and
+//! deserialises from it (so `validate --report` and `apply --corrections` read typed
+//! values, not keys). Fields a reader does not need may be missing from older files
+//! only where marked `#[serde(default)]`.
 
-use super::{
-    estimation_bound, information_inverse, noise_floor_mean, Bound, ErrorSummary, PoseErrors,
-};
-use crate::calibrate::{Calibration, JointAxis, KfConfig};
+use super::options::KfConfig;
+use super::result::{Calibration, EkfSummary, LmSummary};
+use crate::axis::{AxisWarning, JointAxis};
 use crate::data::PoseSet;
-use crate::model::Chain;
-use crate::params::Registry;
-use crate::urdf::write::{Corrections, OriginCorrection, OriginEdit};
-use serde::Serialize;
+use crate::model::patch::origin_edits;
+use crate::model::{Chain, Params};
+use crate::params::{Group, Unit};
+use crate::report::{estimation_bound, noise_floor_mean, Bound, ErrorSummary, PoseErrors};
+use crate::urdf::write::{Corrections, OriginCorrection};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// One parameter: nominal value, estimate and standard error (SI units).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ParamEntry {
     pub name: String,
-    pub group: &'static str,
-    pub unit: &'static str,
+    pub group: Group,
+    pub unit: Unit,
     pub nominal: f64,
     pub estimate: f64,
     pub std_error: Option<f64>,
@@ -24,7 +31,7 @@ pub struct ParamEntry {
 }
 
 /// Errors on one pose set before (nominal model) and after calibration.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BeforeAfter {
     pub file: String,
     pub n_poses: usize,
@@ -33,14 +40,14 @@ pub struct BeforeAfter {
 }
 
 /// The tracker-to-base transform, when estimated: `world_from_base = Trans(xyz)·Exp(rotation_vector)`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BaseFrame {
     pub xyz: [f64; 3],
     pub rotation_vector: [f64; 3],
 }
 
 /// One sweep's fit, summarised.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepSummary {
     pub joint: String,
     pub target: Option<String>,
@@ -53,11 +60,11 @@ pub struct SweepSummary {
     pub circle_rms_m: f64,
     pub sweep_rad: f64,
     pub direction_std_rad: f64,
-    pub warnings: Vec<String>,
+    pub warnings: Vec<AxisWarning>,
 }
 
 /// The filter's estimate of each estimated parameter after every pose.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct KfHistory {
     pub parameters: Vec<String>,
     /// `steps[k][i]`: parameter `i` after `k` poses (`k = 0`: the start).
@@ -65,14 +72,14 @@ pub struct KfHistory {
 }
 
 /// A fixed parameter and why.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FixedEntry {
     pub name: String,
     pub reason: String,
 }
 
 /// What the identifiability analysis decided (methods `lm`, `ekf`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct IdentSummary {
     pub candidates: Vec<String>,
     /// Kept by the analysis at nominal; those of `fixed_after_fit` were fixed later, the
@@ -92,10 +99,10 @@ pub struct IdentSummary {
 }
 
 /// Everything `calibrate` reports.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CalibrationReport {
-    pub urdfcal_version: &'static str,
-    pub method: &'static str,
+    pub urdfcal_version: String,
+    pub method: String,
     pub kf: Option<KfConfig>,
     pub sigma_m: f64,
     pub base: String,
@@ -119,20 +126,8 @@ pub struct CalibrationReport {
     pub bound: Option<Bound>,
     pub kf_history: Option<KfHistory>,
     pub identifiability: Option<IdentSummary>,
-    pub lm: Option<crate::calibrate::LmSummary>,
-    pub ekf: Option<crate::calibrate::EkfSummary>,
-}
-
-/// Origins of the joints whose origin differs from nominal.
-pub fn changed_origins(chain: &Chain, cal: &Calibration) -> Vec<OriginEdit> {
-    let nominal = chain.origins(cal.nominal.as_slice());
-    chain
-        .origins(cal.params.as_slice())
-        .into_iter()
-        .zip(nominal)
-        .filter(|((_, a), (_, b))| (a.xyz - b.xyz).amax() > 1e-12 || (a.rpy - b.rpy).amax() > 1e-12)
-        .map(|((joint, origin), _)| OriginEdit { joint, origin })
-        .collect()
+    pub lm: Option<LmSummary>,
+    pub ekf: Option<EkfSummary>,
 }
 
 impl CalibrationReport {
@@ -145,8 +140,7 @@ impl CalibrationReport {
         identify: Option<&PoseSet>,
         validate: Option<&PoseSet>,
     ) -> CalibrationReport {
-        let reg = Registry::new(chain);
-        let lay = chain.layout();
+        let reg = &cal.registry;
         let se = cal.std_errors();
         let parameters = reg
             .params
@@ -156,8 +150,8 @@ impl CalibrationReport {
                 let k = cal.estimated.iter().position(|&e| e == i);
                 ParamEntry {
                     name: p.name.clone(),
-                    group: p.group.as_str(),
-                    unit: p.unit.symbol(),
+                    group: p.group,
+                    unit: p.unit,
                     nominal: cal.nominal[i],
                     estimate: cal.params[i],
                     std_error: k.and_then(|k| se.as_ref().map(|s| s[k])),
@@ -165,10 +159,6 @@ impl CalibrationReport {
                 }
             })
             .collect();
-        let t = lay.tool();
-        let b = lay.base_xyz();
-        let r = lay.base_rot();
-        let base_estimated = cal.estimated.iter().any(|&i| (b..r + 3).contains(&i));
         let nominal_kin = chain.kinematics(cal.nominal.as_slice());
         let kin = chain.kinematics(cal.params.as_slice());
         let before_after = |p: &PoseSet| BeforeAfter {
@@ -177,10 +167,9 @@ impl CalibrationReport {
             before: PoseErrors::of(&nominal_kin, p).summary(),
             after: PoseErrors::of(&kin, p).summary(),
         };
-        let bound = match (identify, validate, cal.estimated.is_empty()) {
-            (Some(id), Some(v), false) => {
-                information_inverse(chain, &cal.params, &cal.estimated, id, sigma_m)
-                    .map(|c| estimation_bound(chain, &cal.params, &cal.estimated, &c, v, sigma_m))
+        let bound = match (identify, validate) {
+            (Some(id), Some(v)) => {
+                estimation_bound(chain, &cal.params, &cal.estimated, id, v, sigma_m)
             }
             _ => None,
         };
@@ -201,7 +190,7 @@ impl CalibrationReport {
                     circle_rms_m: f.circle_rms,
                     sweep_rad: f.sweep,
                     direction_std_rad: f.covariance.trace().max(0.0).sqrt(),
-                    warnings: f.warnings.iter().map(|w| format!("{w:?}")).collect(),
+                    warnings: f.warnings.clone(),
                 }
             })
             .collect();
@@ -246,19 +235,19 @@ impl CalibrationReport {
                 .unwrap_or_default(),
         });
         CalibrationReport {
-            urdfcal_version: env!("CARGO_PKG_VERSION"),
-            method: cal.method.as_str(),
+            urdfcal_version: env!("CARGO_PKG_VERSION").to_string(),
+            method: cal.method.as_str().to_string(),
             kf,
             sigma_m,
             base: chain.base_link.clone(),
             tip: chain.tip_link.clone(),
-            tool: [cal.params[t], cal.params[t + 1], cal.params[t + 2]],
-            base_frame: base_estimated.then(|| BaseFrame {
-                xyz: [cal.params[b], cal.params[b + 1], cal.params[b + 2]],
-                rotation_vector: [cal.params[r], cal.params[r + 1], cal.params[r + 2]],
+            tool: cal.params.tool().into(),
+            base_frame: cal.base_estimated().then(|| BaseFrame {
+                xyz: cal.params.base_xyz().into(),
+                rotation_vector: cal.params.base_rotation_vector().into(),
             }),
             parameters,
-            origins: Corrections::from_edits(&changed_origins(chain, cal)).origins,
+            origins: Corrections::from_edits(&origin_edits(chain, &cal.nominal, &cal.params)).origins,
             sweeps,
             axes: cal.axes.clone(),
             unswept: cal.unswept.clone(),
@@ -271,5 +260,17 @@ impl CalibrationReport {
             lm: cal.lm.clone(),
             ekf: cal.ekf.clone(),
         }
+    }
+}
+
+impl CalibrationReport {
+    /// The nominal parameters of `chain` with this report's tool point and, when it was
+    /// estimated, its base frame: the model `validate --report` evaluates.
+    pub fn frames_on(&self, chain: &Chain) -> Params {
+        let mut p = chain.nominal_params(Vector3::from(self.tool));
+        if let Some(b) = &self.base_frame {
+            p.set_base(&Vector3::from(b.xyz), &Vector3::from(b.rotation_vector));
+        }
+        p
     }
 }

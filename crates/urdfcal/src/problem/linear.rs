@@ -7,16 +7,17 @@
 
 use crate::data::PoseSet;
 use crate::estimate::{EstimateError, LinearSystem};
-use crate::model::Chain;
+use crate::model::{Chain, Params};
 use nalgebra::{DMatrix, DVector, Matrix3xX};
 
 /// Stacks `z_k = H_k x + d_k + v_k` over the poses, for the parameters `selected`
 /// (full-vector indices, all translations or the tool point) around `params`.
 /// With `row_sigma = Some(σ)` the system carries per-row sigmas (the poses file's
-/// `sigma` column, else `σ`), which a Kalman filter then uses instead of its `R`.
+/// `sigma` column, else `σ`: [`PoseSet::sigmas`]), which a Kalman filter then uses
+/// instead of its `R`.
 pub fn linear_system(
     chain: &Chain,
-    params: &DVector<f64>,
+    params: &Params,
     selected: &[usize],
     poses: &PoseSet,
     row_sigma: Option<f64>,
@@ -28,8 +29,8 @@ pub fn linear_system(
     let mut d = DVector::zeros(3 * n);
     let mut z = DVector::zeros(3 * n);
     let mut sig = DVector::zeros(3 * n);
-    let x0: DVector<f64> =
-        DVector::from_iterator(selected.len(), selected.iter().map(|&i| params[i]));
+    let x0: DVector<f64> = params.select(selected);
+    let sigma = poses.sigmas(row_sigma.unwrap_or(1.0));
     for i in 0..n {
         let p = kin.position_jacobian(poses.joints(i), &mut jac);
         for (c, &s) in selected.iter().enumerate() {
@@ -38,10 +39,7 @@ pub fn linear_system(
             }
         }
         let hx = h.rows(3 * i, 3) * &x0;
-        let s = poses
-            .sigma
-            .as_ref()
-            .map_or(row_sigma.unwrap_or(1.0), |s| s[i]);
+        let s = sigma[i];
         for r in 0..3 {
             d[3 * i + r] = p[r] - hx[r];
             z[3 * i + r] = poses.measured[i][r];

@@ -1,0 +1,187 @@
+//! What a calibration produced.
+
+use super::options::{EkfConfig, Method};
+use crate::axis::{JointAxis, SweepFit};
+use crate::estimate::lm::{Loss, Termination};
+use crate::model::Params;
+use crate::params::{Registry, Selection};
+use nalgebra::{DMatrix, DVector, Isometry3};
+use serde::{Deserialize, Serialize};
+
+/// What a calibration produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Calibration {
+    /// The method that ran.
+    pub method: Method,
+    /// The chain's parameter registry (names, groups and units of every slot).
+    pub registry: Registry,
+    /// The full parameter vectors before and after.
+    pub nominal: Params,
+    /// The estimate.
+    pub params: Params,
+    /// Full-vector indices of the parameters estimated from the poses.
+    pub estimated: Vec<usize>,
+    /// Covariance of the estimated parameters, when it is one (least squares, or the
+    /// statistical filter).
+    pub covariance: Option<DMatrix<f64>>,
+    /// The filter's estimate of each estimated parameter after each pose
+    /// (`estimated.len() × (poses + 1)`, column 0 the start).
+    pub kf_history: Option<DMatrix<f64>>,
+    /// One fit per sweep.
+    pub sweeps: Vec<SweepFit>,
+    /// The measured axes and the orientations they gave (the axis methods).
+    pub axes: Vec<JointAxis>,
+    /// Revolute joints without a sweep: they keep their orientation.
+    pub unswept: Vec<String>,
+    /// `lm`, `ekf`: which selected parameters the data identify, which were fixed, why.
+    pub identifiability: Option<Selection>,
+    /// `lm`: iterations, termination, robust weights.
+    pub lm: Option<LmSummary>,
+    /// `ekf`: settings and passes.
+    pub ekf: Option<EkfSummary>,
+}
+
+impl Calibration {
+    /// A calibration that has not estimated anything yet: the nominal parameters.
+    pub fn at_nominal(method: Method, registry: Registry, nominal: &Params) -> Calibration {
+        Calibration {
+            method,
+            registry,
+            nominal: nominal.clone(),
+            params: nominal.clone(),
+            estimated: vec![],
+            covariance: None,
+            kf_history: None,
+            sweeps: vec![],
+            axes: vec![],
+            unswept: vec![],
+            identifiability: None,
+            lm: None,
+            ekf: None,
+        }
+    }
+
+    /// Standard errors of the estimated parameters, when known.
+    pub fn std_errors(&self) -> Option<DVector<f64>> {
+        self.covariance
+            .as_ref()
+            .map(|c| c.diagonal().map(|v| v.max(0.0).sqrt()))
+    }
+
+    /// Whether some base-frame parameter was estimated.
+    pub fn base_estimated(&self) -> bool {
+        self.estimated
+            .iter()
+            .any(|&i| self.registry.params[i].group == crate::params::Group::Base)
+    }
+
+    /// The estimated `world_from_base = Trans(b)·Exp(br)` (identity at nominal), when
+    /// some base parameter was estimated.
+    pub fn world_from_base(&self) -> Option<Isometry3<f64>> {
+        self.base_estimated()
+            .then(|| self.params.world_from_base())
+    }
+}
+
+/// A pose the robust loss down-weighted.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DownweightedPose {
+    /// Index in the poses file (0-based).
+    pub pose: usize,
+    /// Its line in the file.
+    pub line: usize,
+    /// `‖p − z‖ / σ` at the solution.
+    pub residual_sigmas: f64,
+    /// The loss's weight.
+    pub weight: f64,
+}
+
+/// What LM did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LmSummary {
+    /// How the (last) fit stopped.
+    pub termination: Termination,
+    /// Whether it converged.
+    pub converged: bool,
+    /// Trial steps of every leg of the fit together (a fit continued after the
+    /// solution check is two legs; a refit adds the first fit's; see `legs`).
+    pub iterations: usize,
+    /// Jacobian passes of every leg together.
+    pub jacobian_evaluations: usize,
+    /// `½ Σ ρ(‖r_i‖²)` at the start (of the first leg) and at the solution (residuals
+    /// in σ).
+    pub initial_cost: f64,
+    /// The cost at the solution.
+    pub cost: f64,
+    /// Each leg on its own, in order.
+    #[serde(default)]
+    pub legs: Vec<LmLeg>,
+    /// Residual rows (3 per pose, 2 per axis prior).
+    pub rows: usize,
+    /// Numerical rank of the Jacobian at the solution.
+    pub rank: usize,
+    /// Whether that rank is below the number of estimated parameters.
+    pub rank_deficient: bool,
+    /// `√(2 cost / (rows − rank))`: the residuals' scale in units of the given σ.
+    pub residual_scale: f64,
+    /// The robust loss.
+    pub loss: Loss,
+    /// Poses the loss down-weighted.
+    pub downweighted: Vec<DownweightedPose>,
+    /// Axis priors the loss down-weighted: joint name and weight.
+    pub downweighted_axes: Vec<(String, f64)>,
+    /// Joints whose measured axis entered as a prior.
+    pub axis_priors: Vec<String>,
+    /// Set when the first solution showed parameters the data do not determine; the
+    /// fit was then repeated from nominal without them.
+    pub refit: Option<Refit>,
+}
+
+/// One run of the LM solver within a calibration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LmLeg {
+    /// Why the leg ran: `first` (up to the solution check), `continued` (the rest of the
+    /// iteration budget from where the first stopped) or `refit` (from nominal, without
+    /// the parameters the check fixed).
+    pub role: String,
+    /// Trial steps.
+    pub iterations: usize,
+    /// Jacobian passes.
+    pub jacobian_evaluations: usize,
+    /// Cost at the start and at the end.
+    pub initial_cost: f64,
+    /// Cost at the end.
+    pub cost: f64,
+    /// How it stopped.
+    pub termination: Termination,
+}
+
+/// Why the LM fit was repeated.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Refit {
+    /// How the first fit stopped, and its cost.
+    pub first_termination: Termination,
+    /// The first fit's cost.
+    pub first_cost: f64,
+    /// The analysis at the first solution, when its Jacobian was rank-deficient there.
+    #[serde(skip_deserializing)]
+    pub at_solution: Option<Selection>,
+    /// Parameters whose standard error at the first solution exceeded
+    /// [`crate::calibrate::NonlinearOptions::max_std_m`] /
+    /// [`crate::calibrate::NonlinearOptions::max_std_rad`], in the order they were
+    /// fixed (by [`crate::params::fix_order`]), with that standard error.
+    pub poorly_determined: Vec<(String, f64)>,
+    /// Every parameter the refit fixed (full-vector indices).
+    pub fixed: Vec<usize>,
+}
+
+/// What the EKF did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EkfSummary {
+    /// The settings.
+    pub config: EkfConfig,
+    /// `‖x_pass − x_previous‖` per pass.
+    pub pass_changes: Vec<f64>,
+    /// Mean normalised innovation squared over the last pass (≈ 3 when `R` is right).
+    pub nis_mean: f64,
+}

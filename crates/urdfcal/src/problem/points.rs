@@ -1,0 +1,126 @@
+//! One measured point per pose: the tool point `p(q_i; x)` against the measured `z_i`.
+//!
+//! Block `i` has the 3 rows `r_i = (p(q_i; x) − z_i) / σ_i` with Jacobian
+//! [`Kinematics::position_jacobian`]`/ σ_i` (kept columns). The position always comes
+//! from [`Kinematics::tool_position`], so residuals are bit-for-bit the same with and
+//! without the Jacobian (the solver compares costs from both kinds of pass).
+
+use super::{BlockJacobian, Measurements, ModelAt};
+use crate::data::PoseSet;
+use crate::model::{Chain, Kinematics};
+use nalgebra::{DMatrixViewMut, DVectorViewMut, Matrix3xX};
+use std::cell::RefCell;
+
+thread_local! {
+    static JAC: RefCell<Matrix3xX<f64>> = RefCell::new(Matrix3xX::zeros(0));
+}
+
+/// The measured tool points of a pose set, each with its σ (metres, per axis).
+#[derive(Debug, Clone)]
+pub struct PointMeasurements<'a> {
+    poses: &'a PoseSet,
+    sigma: Vec<f64>,
+    weight: f64,
+}
+
+impl<'a> PointMeasurements<'a> {
+    /// `sigma`: one standard deviation per pose (metres, > 0; see
+    /// [`PoseSet::sigmas`]).
+    pub fn new(poses: &'a PoseSet, sigma: Vec<f64>) -> PointMeasurements<'a> {
+        PointMeasurements {
+            poses,
+            sigma,
+            weight: 1.0,
+        }
+    }
+
+    /// The same, standing in the information matrix for `weight` times as many poses
+    /// (an evenly spaced subset of a large set).
+    pub fn weighted(mut self, weight: f64) -> PointMeasurements<'a> {
+        self.weight = weight;
+        self
+    }
+
+    /// The poses.
+    pub fn poses(&self) -> &'a PoseSet {
+        self.poses
+    }
+
+    /// σ per pose.
+    pub fn sigma(&self) -> &[f64] {
+        &self.sigma
+    }
+
+    /// Model position of pose `i`, and `∂p/∂x` (kept columns, each entry times
+    /// `scale`) into `jac`.
+    pub fn position(
+        &self,
+        kin: &Kinematics,
+        i: usize,
+        scale: f64,
+        jac: Option<(&[usize], DMatrixViewMut<'_, f64>)>,
+    ) -> [f64; 3] {
+        let q = self.poses.joints(i);
+        if let Some((kept, mut j)) = jac {
+            JAC.with(|s| {
+                let s = &mut *s.borrow_mut();
+                kin.position_jacobian(q, s);
+                for (c, &idx) in kept.iter().enumerate() {
+                    for k in 0..3 {
+                        j[(k, c)] = s[(k, idx)] * scale;
+                    }
+                }
+            });
+        }
+        kin.tool_position(q).into()
+    }
+}
+
+impl Measurements for PointMeasurements<'_> {
+    fn kind(&self) -> &'static str {
+        "poses"
+    }
+
+    fn n_blocks(&self) -> usize {
+        self.poses.len()
+    }
+
+    fn block_rows(&self, _block: usize) -> usize {
+        3
+    }
+
+    fn check(&self, chain: &Chain) -> Result<(), String> {
+        let dof = chain.dof();
+        let p = self.poses;
+        if p.dof() != dof
+            || p.q.len() != p.len() * dof
+            || p.measured.len() != p.len()
+            || self.sigma.len() != p.len()
+        {
+            return Err(format!(
+                "{}: the poses do not fit the chain's {dof} joints (or lack positions or sigmas)",
+                p.file
+            ));
+        }
+        Ok(())
+    }
+
+    fn eval(
+        &self,
+        model: &ModelAt<'_>,
+        block: usize,
+        mut r: DVectorViewMut<'_, f64>,
+        jac: Option<BlockJacobian<'_>>,
+    ) {
+        let w = 1.0 / self.sigma[block];
+        let p = self.position(model.kin, block, w, jac.map(|j| (j.kept, j.jac)));
+        let z = &self.poses.measured[block];
+        for k in 0..3 {
+            r[k] = (p[k] - z[k]) * w;
+        }
+    }
+
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+}
