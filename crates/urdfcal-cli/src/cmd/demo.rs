@@ -9,12 +9,12 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use urdfcal::calibrate::Method;
 use urdfcal::report::calibration::{changed_origins, CalibrationReport};
-use urdfcal::report::plot::{LineChart, Panel, PoseErrorChart, RefLine, Series, SmallMultiples};
 use urdfcal::report::{noise_floor_mean, PoseErrors};
 use urdfcal::sim::paper::{TABLE4_AFTER_MM, TABLE4_BEFORE_MM};
 use urdfcal::sim::study::{all_methods, run_trial, run_trials, MethodSpec, Trial};
 use urdfcal::sim::{self, Simulation};
 use urdfcal::urdf::write::{patch, write_atomic};
+use urdfcal_plot::{LineChart, Panel, PoseErrorChart, RefLine, Series, SmallMultiples};
 
 #[derive(clap::Args)]
 pub struct Args {

@@ -18,7 +18,6 @@
 mod bound;
 pub mod calibration;
 mod errors;
-pub mod plot;
 mod stats;
 
 pub use bound::{estimation_bound, information_inverse, Bound};

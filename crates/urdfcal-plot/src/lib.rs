@@ -1,4 +1,12 @@
-//! Dependency-free SVG charts for the human-facing reports.
+//! urdfcal-plot: the SVG charts of urdfcal's human-facing reports (the `demo` command's
+//! figures now, an HTML report later).
+//!
+//! Every chart is a self-contained SVG document written with the standard library
+//! alone: nothing is fetched over the network, no font is embedded or read (text uses
+//! the viewer's sans-serif, and its width is estimated from the characters to lay out
+//! margins and legends), no scripts. The charts take plain data (`f64` values,
+//! `(x, y)` points and strings) and know nothing of robots or of the calibration
+//! library.
 //!
 //! Three charts, each with `to_svg() -> String` (a standalone `<svg>` document, without
 //! an XML declaration, so it can also be inlined in an HTML page):
@@ -23,7 +31,7 @@
 //! below 160×120 are raised.
 //!
 //! ```
-//! use urdfcal::report::plot::{LineChart, RefLine, Series};
+//! use urdfcal_plot::{LineChart, RefLine, Series};
 //! let estimate: Vec<(f64, f64)> = (0..=50).map(|k| (k as f64, 2.0 - (-(k as f64) / 8.0).exp())).collect();
 //! let svg = LineChart::new("left_s0.origin.x")
 //!     .x_label("filter step")
@@ -36,6 +44,9 @@
 //! assert_eq!(polylines, 1);
 //! assert!(svg.contains(">true value</text>"));
 //! ```
+
+#![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod boxplot;
 mod frame;

@@ -25,10 +25,15 @@ pub(crate) const REF_GREY: &str = "#555555";
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Marker {
+    /// Filled circle.
     Circle,
+    /// Filled square.
     Square,
+    /// Filled triangle pointing up.
     Triangle,
+    /// Filled diamond (a square on its corner).
     Diamond,
+    /// Filled triangle pointing down.
     TriangleDown,
 }
 

@@ -121,7 +121,7 @@ fn ticks_with(lo: f64, hi: f64, intervals: usize, loose: bool, integer: bool) ->
 /// about `intervals` intervals.
 ///
 /// ```
-/// use urdfcal::report::plot::loose_ticks;
+/// use urdfcal_plot::loose_ticks;
 /// let t = loose_ticks(0.0, 23.2, 5);
 /// assert_eq!(t.values, vec![0.0, 5.0, 10.0, 15.0, 20.0, 25.0]);
 /// assert_eq!((t.lo, t.hi), (0.0, 25.0));

@@ -63,7 +63,8 @@ fn write_example_charts() {
     let svg = PoseErrorChart::new("Position error per validation pose")
         .series("before calibration", &before)
         .series("after calibration", &after)
-        .noise_floor(crate::report::noise_floor_mean(1.0))
+        // urdfcal's noise floor for σ = 1 mm: 2σ√(2/π).
+        .noise_floor(2.0 * (2.0 / std::f64::consts::PI).sqrt())
         .means(true)
         .to_svg();
     assert_compact_numbers(&svg);

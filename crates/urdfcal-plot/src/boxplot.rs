@@ -38,13 +38,21 @@ pub fn quantile(sorted: &[f64], p: f64) -> f64 {
 pub struct Summary {
     /// Number of finite samples (0 for a summary built from statistics).
     pub n: usize,
+    /// Smallest value.
     pub min: f64,
+    /// 5 % quantile (lower whisker of [`BoxStyle::Box`]).
     pub p5: f64,
+    /// First quartile (bottom of the box).
     pub q1: f64,
+    /// Median.
     pub median: f64,
+    /// Third quartile (top of the box).
     pub q3: f64,
+    /// 95 % quantile (upper whisker of [`BoxStyle::Box`]).
     pub p95: f64,
+    /// Largest value.
     pub max: f64,
+    /// Arithmetic mean.
     pub mean: f64,
 }
 
@@ -143,6 +151,7 @@ impl BoxChart {
         }
     }
 
+    /// How the distributions are drawn (default [`BoxStyle::Box`]).
     pub fn style(mut self, style: BoxStyle) -> Self {
         self.style = style;
         self
@@ -155,6 +164,7 @@ impl BoxChart {
         self
     }
 
+    /// X axis title (`"method"`).
     pub fn x_label(mut self, label: impl Into<String>) -> Self {
         self.x_label = label.into();
         self
