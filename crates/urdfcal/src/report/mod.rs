@@ -19,7 +19,6 @@
 
 mod errors;
 mod information;
-pub mod plot;
 mod stats;
 
 pub use information::{estimation_bound, Bound, Covariance, Information, BOUND_RANK_TOL};
