@@ -59,7 +59,45 @@ macro_rules! input_error {
         }
     )*};
 }
-input_error!(urdfcal::urdf::UrdfError, urdfcal::model::ChainError);
+input_error!(
+    urdfcal::urdf::UrdfError,
+    urdfcal::model::ChainError,
+    urdfcal::sim::SimError,
+    urdfcal::axis::SweepError
+);
+
+impl From<urdfcal::CalibError> for CliError {
+    /// Bad input exits 2; a numerical failure inside urdfcal exits 1 and asks for a
+    /// report ([`urdfcal::CalibError::kind`]).
+    fn from(e: urdfcal::CalibError) -> Self {
+        match e.kind() {
+            urdfcal::ErrorKind::Input => CliError::input(e),
+            urdfcal::ErrorKind::Internal => CliError::Internal(anyhow::Error::new(e)),
+        }
+    }
+}
+
+/// A clap value parser for a library option enum: its spellings (`name`) with a line
+/// of help each (`help`), parsed by its `FromStr`.
+pub fn choices<T>(
+    all: &[T],
+    name: fn(T) -> &'static str,
+    help: fn(T) -> &'static str,
+) -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: Copy + std::str::FromStr + Send + Sync + 'static,
+    T::Err: std::fmt::Debug,
+{
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    let values: Vec<PossibleValue> = all
+        .iter()
+        .map(|&v| PossibleValue::new(name(v)).help(help(v)))
+        .collect();
+    PossibleValuesParser::new(values).map(|s: String| {
+        s.parse::<T>()
+            .expect("clap only passes one of the listed spellings")
+    })
+}
 
 impl From<urdfcal::data::DataError> for CliError {
     /// A missing column's hint (which columns the header must name) goes on its own
@@ -156,7 +194,7 @@ impl RobotArgs {
     pub fn chain_ends(&self, urdf: &Urdf) -> CliResult<(String, String)> {
         let base = match (&self.base, self.is_embedded()) {
             (Some(b), _) => b.clone(),
-            (None, true) => "base".to_string(),
+            (None, true) => urdfcal::model::BAXTER_LEFT_BASE.to_string(),
             (None, false) => {
                 let roots = urdf.root_links();
                 match roots.as_slice() {
@@ -177,9 +215,9 @@ impl RobotArgs {
         };
         let tip = match (&self.tip, self.is_embedded()) {
             (Some(t), _) => t.clone(),
-            (None, true) => "left_hand_link".to_string(),
+            (None, true) => urdfcal::model::BAXTER_LEFT_TIP.to_string(),
             (None, false) => {
-                let leaves = leaves_below(urdf, &base);
+                let leaves = urdf.leaves_below(&base);
                 match leaves.as_slice() {
                     [l] => l.clone(),
                     _ => {
@@ -218,31 +256,12 @@ fn name_list<S: AsRef<str>>(names: &[S]) -> String {
     }
 }
 
-/// Links in the subtree of `link` (without `link`), depth first in file order.
-pub fn descendants(urdf: &Urdf, link: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut stack: Vec<&str> = vec![link];
-    while let Some(l) = stack.pop() {
-        let children: Vec<&str> = urdf
-            .joints
-            .iter()
-            .filter(|j| j.parent == l)
-            .map(|j| j.child.as_str())
-            .collect();
-        if l != link {
-            out.push(l.to_string());
-        }
-        stack.extend(children.into_iter().rev());
-    }
-    out
-}
-
 /// A chain error with a `hint:` line saying how to choose the chain: the links
 /// reachable from the base for an unknown tip (the model's message gives only similar
 /// names), the root links for an unknown base, a swap for a tip above the base.
 fn chain_error(urdf: &Urdf, base: &str, e: urdfcal::model::ChainError) -> CliError {
     use urdfcal::model::ChainError;
-    let below = || descendants(urdf, base);
+    let below = || urdf.descendants(base);
     let hint = match &e {
         ChainError::UnknownLink { role: "base", .. } => Some(format!(
             "choose --base among the links of {}; root link(s): {}",
@@ -256,7 +275,7 @@ fn chain_error(urdf: &Urdf, base: &str, e: urdfcal::model::ChainError) -> CliErr
                 name_list(links)
             ),
         }),
-        ChainError::NoPath { tip, .. } if descendants(urdf, tip).iter().any(|l| l == base) => {
+        ChainError::NoPath { tip, .. } if urdf.descendants(tip).iter().any(|l| l == base) => {
             Some("swap --base and --tip".to_string())
         }
         ChainError::NoPath { reachable, .. } if reachable.is_empty() => Some(format!(
@@ -271,26 +290,6 @@ fn chain_error(urdf: &Urdf, base: &str, e: urdfcal::model::ChainError) -> CliErr
         Some(h) => CliError::with_hint(e, h),
         None => CliError::input(e),
     }
-}
-
-/// Leaf links in the subtree of `base`, depth first in file order.
-pub fn leaves_below(urdf: &Urdf, base: &str) -> Vec<String> {
-    let mut stack = vec![base.to_string()];
-    let mut leaves = Vec::new();
-    while let Some(l) = stack.pop() {
-        let children: Vec<String> = urdf
-            .joints
-            .iter()
-            .filter(|j| j.parent == l)
-            .map(|j| j.child.clone())
-            .collect();
-        if children.is_empty() {
-            leaves.push(l);
-        } else {
-            stack.extend(children.into_iter().rev());
-        }
-    }
-    leaves
 }
 
 /// Writes `contents` to `path` atomically, refusing to overwrite `input` unless

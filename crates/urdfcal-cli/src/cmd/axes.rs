@@ -1,13 +1,12 @@
 //! `urdfcal axes`: fit the joint axes of a sweeps file (the screw-axis method); with a
 //! URDF, also the joint origins' rpy they imply.
 
-use crate::cmd::calibrate::PlaneArg;
-use crate::common::{note_ignored, CliError, CliResult, RobotArgs};
+use crate::common::{choices, note_ignored, CliError, CliResult, RobotArgs};
 use crate::table::Table;
 use serde_json::json;
 use std::path::PathBuf;
 use urdfcal::axis::{fit_axis, AxisFitOptions, PlaneMethod};
-use urdfcal::calibrate::measure_axes;
+use urdfcal::axis::measure_axes;
 use urdfcal::data::SweepSet;
 
 #[derive(clap::Args)]
@@ -19,18 +18,18 @@ pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
     /// Plane fit.
-    #[arg(long, value_enum, default_value = "tls")]
-    plane_fit: PlaneArg,
+    #[arg(long, default_value = "tls", value_parser = choices(&PlaneMethod::ALL, PlaneMethod::as_str, PlaneMethod::description))]
+    plane_fit: PlaneMethod,
     /// Print JSON instead of tables.
     #[arg(long)]
     json: bool,
 }
 
 pub fn run(a: Args) -> CliResult {
-    let mut opts = AxisFitOptions::default();
-    if a.plane_fit == PlaneArg::Regression {
-        opts.plane_method = PlaneMethod::Regression;
-    }
+    let opts = AxisFitOptions {
+        plane_method: a.plane_fit,
+        ..AxisFitOptions::default()
+    };
     let with_urdf = a.robot.urdf.is_some() || a.robot.base.is_some() || a.robot.tip.is_some();
     let robot = if with_urdf {
         Some(a.robot.load()?)
@@ -61,7 +60,7 @@ pub fn run(a: Args) -> CliResult {
         None => None,
         Some(r) => {
             let mut params = r.chain.nominal_params(nalgebra::Vector3::zeros());
-            measure_axes(&r.chain, &mut params, &set, &opts).map_err(CliError::input)?;
+            measure_axes(&r.chain, &mut params, &set, &opts)?;
             Some(r.chain.origins(params.as_slice()))
         }
     };
@@ -142,7 +141,7 @@ pub fn run(a: Args) -> CliResult {
     for (s, f) in &rows {
         for w in &f.warnings {
             eprintln!(
-                "warning: {} ({}): {w:?}",
+                "warning: {} ({}): {w}",
                 s.joint,
                 s.target.as_deref().unwrap_or("-")
             );

@@ -1,70 +1,29 @@
 //! `urdfcal calibrate`: identify the robot's geometry from measurements and write the
 //! corrected URDF and a JSON report.
 
-use crate::common::{note_ignored, write_output, CliError, CliResult, RobotArgs, ToolArgs};
+use crate::common::{
+    choices, note_ignored, write_output, CliError, CliResult, RobotArgs, ToolArgs,
+};
 use crate::table::Table;
 use std::path::PathBuf;
 use urdfcal::axis::PlaneMethod;
-use urdfcal::calibrate::{calibrate, CalibrateOptions, Calibration, KfConfig, KfPreset, Method};
+use urdfcal::calibrate::report::CalibrationReport;
+use urdfcal::calibrate::{
+    calibrate, CalibrateOptions, Calibration, EkfPreset, KfConfig, KfPreset, Method,
+};
 use urdfcal::data::{PoseSet, SweepSet};
+use urdfcal::estimate::lm::Loss;
+use urdfcal::model::patch::origin_edits;
 use urdfcal::model::Chain;
-use urdfcal::report::calibration::{changed_origins, CalibrationReport};
+use urdfcal::params::Unit;
 use urdfcal::urdf::write::patch;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum MethodArg {
-    /// Orientations from the sweeps, then the Kalman filter on positions (the paper's).
-    #[value(name = "axis+kf")]
-    AxisKf,
-    /// Orientations from the sweeps only.
-    Axis,
-    /// The Kalman filter on the identifiable positions and the tool point.
-    Kf,
-    /// Least squares on the same linear model.
-    Lsq,
-    /// Levenberg–Marquardt over the --params groups (sweeps enter as axis priors).
-    Lm,
-    /// Extended Kalman filter over the --params groups.
-    Ekf,
-}
-
-impl MethodArg {
-    pub fn method(self) -> Method {
-        match self {
-            MethodArg::AxisKf => Method::AxisKf,
-            MethodArg::Axis => Method::Axis,
-            MethodArg::Kf => Method::Kf,
-            MethodArg::Lsq => Method::Lsq,
-            MethodArg::Lm => Method::Lm,
-            MethodArg::Ekf => Method::Ekf,
-        }
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum PresetArg {
-    /// Q = 0, R = σ²I, P0 = 1 m²·I: equals least squares; P is the covariance.
-    Statistical,
-    /// The paper's P0 = Q = 1e-4 I, R = 1e-2 I in SI units.
-    Paper,
-    /// P0 = Q = 1e-4 m², R = 1e-2 mm²: the unit mix that reproduces the paper's Table 4.
-    PaperTable4,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum PlaneArg {
-    /// Total least squares (smallest singular vector of the centred points).
-    Tls,
-    /// The paper's regression z = λ1 x + λ2 y + λ3 (degenerate for vertical planes).
-    Regression,
-}
 
 /// Estimation options shared by `calibrate`, `demo` and `compare`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct EstimateArgs {
     /// Kalman filter settings.
-    #[arg(long, value_enum, default_value = "statistical")]
-    pub kf_preset: PresetArg,
+    #[arg(long, default_value = "statistical", value_parser = choices(&KfPreset::ALL, KfPreset::as_str, KfPreset::description))]
+    pub kf_preset: KfPreset,
     /// Override the filter's initial covariance P0 (isotropic, SI units: m²).
     #[arg(long, value_name = "M2")]
     pub kf_p0: Option<f64>,
@@ -78,8 +37,8 @@ pub struct EstimateArgs {
     #[arg(long, default_value_t = 1.0)]
     pub sigma_mm: f64,
     /// Plane fit of the axis method.
-    #[arg(long, value_enum, default_value = "tls")]
-    pub plane_fit: PlaneArg,
+    #[arg(long, default_value = "tls", value_parser = choices(&PlaneMethod::ALL, PlaneMethod::as_str, PlaneMethod::description))]
+    pub plane_fit: PlaneMethod,
     /// lm, ekf: parameter groups to estimate (positions, orientations, offsets, base, tool).
     #[arg(
         long,
@@ -97,38 +56,11 @@ pub struct EstimateArgs {
     #[arg(long)]
     pub no_axis_priors: bool,
     /// ekf: settings (statistical: Q = 0, R = σ²I, prior 5 mm / 10 mrad; paper: P0 = Q = 1e-4 I, R = 1e-2 I).
-    #[arg(long, value_enum, default_value = "statistical")]
-    pub ekf_preset: EkfPresetArg,
+    #[arg(long, default_value = "statistical", value_parser = choices(&EkfPreset::ALL, EkfPreset::as_str, EkfPreset::description))]
+    pub ekf_preset: EkfPreset,
     /// ekf: passes over the poses (1 = the plain EKF; more re-linearise).
     #[arg(long, default_value_t = 1)]
     pub ekf_passes: usize,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum EkfPresetArg {
-    Statistical,
-    Paper,
-}
-
-/// Parses `huber:K` / `cauchy:K` / `none`.
-pub fn parse_loss(s: &str) -> Result<urdfcal::estimate::lm::Loss, String> {
-    use urdfcal::estimate::lm::Loss;
-    if s == "none" {
-        return Ok(Loss::None);
-    }
-    let (kind, k) = s.split_once(':').ok_or_else(|| {
-        format!("'{s}': expected huber:K or cauchy:K (K in standard deviations, e.g. huber:2)")
-    })?;
-    let k: f64 = k
-        .parse()
-        .ok()
-        .filter(|k: &f64| k.is_finite() && *k > 0.0)
-        .ok_or_else(|| format!("'{s}': K must be a positive number of standard deviations"))?;
-    match kind {
-        "huber" => Ok(Loss::Huber(k)),
-        "cauchy" => Ok(Loss::Cauchy(k)),
-        _ => Err(format!("'{kind}': unknown loss; expected huber or cauchy")),
-    }
 }
 
 impl EstimateArgs {
@@ -155,11 +87,7 @@ impl EstimateArgs {
         let mut opts = CalibrateOptions {
             method,
             kf: KfConfig {
-                preset: match self.kf_preset {
-                    PresetArg::Statistical => KfPreset::Statistical,
-                    PresetArg::Paper => KfPreset::Paper,
-                    PresetArg::PaperTable4 => KfPreset::PaperTable4,
-                },
+                preset: self.kf_preset,
                 p0: self.kf_p0,
                 q: self.kf_q,
                 r: self.kf_r,
@@ -167,10 +95,7 @@ impl EstimateArgs {
             sigma_m: self.sigma_mm * 1e-3,
             ..CalibrateOptions::default()
         };
-        opts.axis.plane_method = match self.plane_fit {
-            PlaneArg::Tls => PlaneMethod::TotalLeastSquares,
-            PlaneArg::Regression => PlaneMethod::Regression,
-        };
+        opts.axis.plane_method = self.plane_fit;
         let groups: Result<Vec<urdfcal::params::Group>, _> =
             self.params.split(',').map(|g| g.trim().parse()).collect();
         let nl = &mut opts.nonlinear;
@@ -181,7 +106,9 @@ impl EstimateArgs {
             )
         })?;
         if let Some(r) = &self.robust {
-            nl.loss = parse_loss(r).map_err(|e| CliError::input(format!("--robust {e}")))?;
+            nl.loss = r
+                .parse::<Loss>()
+                .map_err(|e| CliError::input(format!("--robust {e}")))?;
         }
         if self.max_iterations == 0 || self.ekf_passes == 0 {
             return Err(CliError::input(
@@ -191,10 +118,7 @@ impl EstimateArgs {
         nl.max_iterations = self.max_iterations;
         nl.use_sweeps = !self.no_axis_priors;
         nl.ekf.passes = self.ekf_passes;
-        nl.ekf.preset = match self.ekf_preset {
-            EkfPresetArg::Statistical => urdfcal::calibrate::EkfPreset::Statistical,
-            EkfPresetArg::Paper => urdfcal::calibrate::EkfPreset::Paper,
-        };
+        nl.ekf.preset = self.ekf_preset;
         Ok(opts)
     }
 }
@@ -212,8 +136,8 @@ pub struct Args {
     #[arg(long, value_name = "S.csv")]
     sweeps: Option<PathBuf>,
     /// Method. Default: axis+kf with --sweeps, else kf.
-    #[arg(long, value_enum)]
-    method: Option<MethodArg>,
+    #[arg(long, value_parser = choices(&Method::ALL, Method::as_str, Method::description))]
+    method: Option<Method>,
     #[command(flatten)]
     est: EstimateArgs,
     /// Held-out poses to report the accuracy on.
@@ -237,7 +161,7 @@ pub fn run(a: Args) -> CliResult {
     let r = a.robot.load()?;
     let chain = &r.chain;
     let method = match a.method {
-        Some(m) => m.method(),
+        Some(m) => m,
         None if a.sweeps.is_some() => Method::AxisKf,
         None => Method::Kf,
     };
@@ -277,12 +201,11 @@ pub fn run(a: Args) -> CliResult {
         .map(|p| PoseSet::from_path(p, &names))
         .transpose()?;
     let nominal = chain.nominal_params(a.tool.point());
-    let cal = calibrate(chain, &nominal, poses.as_ref(), sweeps.as_ref(), &opts)
-        .map_err(CliError::input)?;
-    let edits = changed_origins(chain, &cal);
+    let cal = calibrate(chain, &nominal, poses.as_ref(), sweeps.as_ref(), &opts)?;
+    let edits = origin_edits(chain, &cal.nominal, &cal.params);
     let text = patch(&r.urdf, &edits)?;
     write_output(&a.out, text.as_bytes(), a.robot.urdf.as_deref(), a.in_place)?;
-    let kf = matches!(method, Method::Kf | Method::AxisKf).then_some(opts.kf);
+    let kf = method.uses_kf().then_some(opts.kf);
     if let Some(b) = cal.world_from_base() {
         eprintln!(
             "note: the estimated base frame (world_from_base: xyz {:?} m, rotation vector {:?} rad) goes into the report, not the URDF",
@@ -307,7 +230,7 @@ pub fn run(a: Args) -> CliResult {
     for s in &cal.sweeps {
         for w in &s.fit.warnings {
             eprintln!(
-                "warning: {} ({}): {w:?}",
+                "warning: {} ({}): {w}",
                 s.joint,
                 s.target.as_deref().unwrap_or("-")
             );
@@ -434,7 +357,10 @@ pub fn print_summary(chain: &Chain, cal: &Calibration, rep: &CalibrationReport) 
             "unit",
         ]);
         for p in rep.parameters.iter().filter(|p| p.estimated) {
-            let unit = if p.unit == "rad" { "mrad" } else { "mm" };
+            let unit = match p.unit {
+                Unit::Radian => "mrad",
+                Unit::Metre => "mm",
+            };
             t.row([
                 p.name.clone(),
                 format!("{:.3}", p.nominal * 1e3),

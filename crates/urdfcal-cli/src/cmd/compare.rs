@@ -4,13 +4,9 @@ use crate::common::{note_ignored, CliError, CliResult, RobotArgs, ToolArgs};
 use crate::table::Table;
 use serde_json::json;
 use std::path::PathBuf;
-use urdfcal::calibrate::calibrate;
+use urdfcal::calibrate::compare::{all_methods, compare, CompareData};
 use urdfcal::data::{PoseSet, SweepSet};
-use urdfcal::params::scheme::paper_scheme;
-use urdfcal::report::{
-    estimation_bound, information_inverse, noise_floor_mean, ErrorStats, PoseErrors,
-};
-use urdfcal::sim::study::all_methods;
+use urdfcal::report::{noise_floor_mean, ErrorStats};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -55,48 +51,34 @@ pub fn run(a: Args) -> CliResult {
     }
     let sigma = a.sigma_mm * 1e-3;
     let nominal = chain.nominal_params(a.tool.point());
-    let before = PoseErrors::of(&chain.kinematics(nominal.as_slice()), &validate).summary();
+    let c = compare(
+        chain,
+        &nominal,
+        &CompareData {
+            identify: &poses,
+            validate: &validate,
+            sweeps: sweeps.as_ref(),
+            truth: None,
+            sigma_m: sigma,
+        },
+        &all_methods(sigma),
+    );
     let mut rows: Vec<(String, Result<ErrorStats, String>, Option<ErrorStats>)> = vec![(
         "nominal model".into(),
-        Ok(before.vs_measured),
-        before.vs_truth,
+        Ok(c.before.vs_measured),
+        c.before.vs_truth,
     )];
-    let mut lm_bound = None;
-    let mut skipped = Vec::new();
-    for m in all_methods(sigma) {
-        // Without sweeps, "lm + sweeps" would be plain lm under another name.
-        let uses_sweeps = m.opts.method.needs_sweeps()
-            || (m.opts.method == urdfcal::calibrate::Method::Lm && m.opts.nonlinear.use_sweeps);
-        if uses_sweeps && sweeps.is_none() {
-            skipped.push(m.name);
-            continue;
-        }
-        let res = calibrate(chain, &nominal, Some(&poses), sweeps.as_ref(), &m.opts);
-        match res {
-            Ok(c) => {
-                if c.method == urdfcal::calibrate::Method::Lm && lm_bound.is_none() {
-                    lm_bound = urdfcal::calibrate::nonlinear::estimation_bound(
-                        chain,
-                        &c.params,
-                        &c.estimated,
-                        &poses,
-                        &validate,
-                        sigma,
-                    );
-                }
-                let s = PoseErrors::of(&chain.kinematics(c.params.as_slice()), &validate).summary();
-                rows.push((m.name, Ok(s.vs_measured), s.vs_truth));
-            }
-            Err(e) => rows.push((m.name, Err(e.to_string()), None)),
-        }
+    for m in &c.methods {
+        rows.push(match &m.result {
+            Ok((_, s)) => (m.name.clone(), Ok(s.vs_measured), s.vs_truth),
+            Err(e) => (m.name.clone(), Err(e.to_string()), None),
+        });
     }
-    let sel = paper_scheme(chain).identifiable;
-    let bound = information_inverse(chain, &nominal, &sel, &poses, sigma)
-        .map(|c| estimation_bound(chain, &nominal, &sel, &c, &validate, sigma));
-    if !skipped.is_empty() {
+    let (bound, lm_bound) = (c.bound, c.nonlinear_bound);
+    if !c.skipped.is_empty() {
         eprintln!(
             "note: no --sweeps: the methods that use them were skipped ({})",
-            skipped.join(", ")
+            c.skipped.join(", ")
         );
     }
     if a.json {

@@ -1,18 +1,19 @@
 //! `urdfcal demo`: the paper's simulation study on the embedded Baxter, with the
 //! paper's method, the corrected method and the error bound side by side.
 
-use crate::cmd::simulate::{write_simulation, ScenarioArg, SimArgs};
+use crate::cmd::simulate::{write_simulation, SimArgs};
 use crate::common::{CliError, CliResult, RobotArgs, ToolArgs};
 use crate::table::Table;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use urdfcal::calibrate::Method;
-use urdfcal::report::calibration::{changed_origins, CalibrationReport};
+use urdfcal::calibrate::compare::{all_methods, MethodId, MethodSpec};
+use urdfcal::calibrate::report::CalibrationReport;
+use urdfcal::calibrate::study::{run_trial, run_trials, Trial};
+use urdfcal::model::patch::origin_edits;
 use urdfcal::report::{noise_floor_mean, PoseErrors};
 use urdfcal::sim::paper::{TABLE4_AFTER_MM, TABLE4_BEFORE_MM};
-use urdfcal::sim::study::{all_methods, run_trial, run_trials, MethodSpec, Trial};
-use urdfcal::sim::{self, Simulation};
+use urdfcal::sim::{self, ScenarioKind, Simulation};
 use urdfcal::urdf::write::{patch, write_atomic};
 use urdfcal_plot::{LineChart, Panel, PoseErrorChart, RefLine, Series, SmallMultiples};
 
@@ -43,7 +44,7 @@ pub fn run(a: Args) -> CliResult {
         return Err(CliError::input("--trials must be at least 1"));
     }
     let sim_args = SimArgs {
-        scenario: ScenarioArg::PaperTable3,
+        scenario: ScenarioKind::PaperTable3,
         n_identify: a.n_identify,
         n_validate: a.n_validate,
         noise_mm: a.noise_mm,
@@ -65,8 +66,9 @@ pub fn run(a: Args) -> CliResult {
     let trial = run_trial(&s, &methods, a.seed, sigma);
     let commands = write_method_files(&a.out, &s, &methods, &trial)?;
     println!(
-        "The paper's simulation study (Table 3 truth, Baxter left arm base -> left_wrist), seed {}:\n\
+        "The paper's simulation study (Table 3 truth, Baxter left arm base -> {}), seed {}:\n\
          {} identification + {} validation poses, noise {} mm per axis, sweeps with 0.02 mm tracker noise.\n",
+        sim::paper::TIP,
         a.seed,
         s.identify.len(),
         s.validate.len(),
@@ -87,7 +89,7 @@ pub fn run(a: Args) -> CliResult {
             a.trials,
             || bar.inc(1),
         )
-        .map_err(CliError::input)?;
+        ?;
         bar.finish_and_clear();
         println!();
         print!(
@@ -213,7 +215,8 @@ fn write_method_files(
     };
     let d = dir.display();
     let common = format!(
-        "--urdf {d}/nominal.urdf --tip left_wrist --tool 0.003,0.004,0.162 --poses {d}/identify.csv --validate {d}/validate.csv"
+        "--urdf {d}/nominal.urdf {} --poses {d}/identify.csv --validate {d}/validate.csv",
+        sim::paper::chain_flags()
     );
     let mut cmds =
         String::from("#!/bin/sh\n# Re-derive each method's numbers of `urdfcal demo`.\nset -e\n");
@@ -234,9 +237,9 @@ fn write_method_files(
     for (m, o) in methods.iter().zip(&trial.methods) {
         let Ok((cal, _)) = &o.result else { continue };
         let name = slug(&m.name);
-        let text = patch(&s.robot.nominal, &changed_origins(chain, cal))?;
+        let text = patch(&s.robot.nominal, &origin_edits(chain, &cal.nominal, &cal.params))?;
         w(&format!("{name}.urdf"), text.as_bytes())?;
-        let kf = matches!(cal.method, Method::Kf | Method::AxisKf).then_some(m.opts.kf);
+        let kf = cal.method.uses_kf().then_some(m.opts.kf);
         let rep = CalibrationReport::new(
             chain,
             cal,
@@ -251,27 +254,22 @@ fn write_method_files(
         )?;
         let mut flags = format!("--method {}", cal.method.as_str());
         if kf.is_some() {
-            let p = match m.opts.kf.preset {
-                urdfcal::calibrate::KfPreset::Statistical => "statistical",
-                urdfcal::calibrate::KfPreset::Paper => "paper",
-                urdfcal::calibrate::KfPreset::PaperTable4 => "paper-table4",
-            };
-            flags.push_str(&format!(" --kf-preset {p}"));
+            flags.push_str(&format!(" --kf-preset {}", m.opts.kf.preset));
         }
-        if m.opts.axis.plane_method == urdfcal::axis::PlaneMethod::Regression {
-            flags.push_str(" --plane-fit regression");
+        if m.opts.axis.plane_method != urdfcal::axis::PlaneMethod::default() {
+            flags.push_str(&format!(" --plane-fit {}", m.opts.axis.plane_method));
         }
-        let lm_with_sweeps = cal.method == Method::Lm && m.opts.nonlinear.use_sweeps;
-        if cal.method.needs_sweeps() || lm_with_sweeps {
+        if m.uses_sweeps() {
             flags.push_str(&format!(" --sweeps {d}/sweeps.csv"));
         }
         let _ = writeln!(
             cmds,
             "# {}\nurdfcal calibrate {common} {flags} --out {d}/{name}.urdf --report {d}/{name}.json\n\
-             urdfcal validate --urdf {d}/{name}.urdf --tip left_wrist --report {d}/{name}.json --poses {d}/validate.csv",
-            m.name
+             urdfcal validate --urdf {d}/{name}.urdf --tip {} --report {d}/{name}.json --poses {d}/validate.csv",
+            m.name,
+            sim::paper::TIP
         );
-        if matches!(m.name.as_str(), "kf (paper settings)" | "lsq") {
+        if matches!(m.id, Some(MethodId::KfPaper | MethodId::Lsq)) {
             let after = PoseErrors::of(&chain.kinematics(cal.params.as_slice()), &s.validate);
             pose_chart = pose_chart.series(
                 &m.name,
@@ -282,12 +280,12 @@ fn write_method_files(
                     .collect::<Vec<_>>(),
             );
         }
-        if m.name == "kf (paper settings)" {
+        if m.id == Some(MethodId::KfPaper) {
             w("kf_history.svg", kf_history_svg(s, cal, &m.name).as_bytes())?;
         }
     }
     let pose_chart = pose_chart
-        .noise_floor(noise_floor_mean(s.identify.sigma.as_ref().map_or(1e-3, |v| v[0])) * 1e3)
+        .noise_floor(noise_floor_mean(s.identify.sigma_of(0, 1e-3)) * 1e3)
         .means(true);
     w("errors.svg", pose_chart.to_svg().as_bytes())?;
     w("commands.sh", cmds.as_bytes())?;
@@ -299,7 +297,7 @@ fn write_method_files(
 /// The filter's estimate of each parameter over the poses, with the truth dashed
 /// (the paper's Fig. 5).
 fn kf_history_svg(s: &Simulation, cal: &urdfcal::calibrate::Calibration, name: &str) -> String {
-    let reg = urdfcal::params::Registry::new(&s.robot.chain);
+    let reg = &cal.registry;
     let Some(h) = &cal.kf_history else {
         return String::new();
     };

@@ -1,28 +1,18 @@
 //! `urdfcal simulate`: a simulated robot and its measurements, written to a folder.
 
-use crate::common::{CliError, CliResult, RobotArgs, ToolArgs};
+use crate::common::{choices, CliError, CliResult, RobotArgs, ToolArgs};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use urdfcal::data::{write_poses, write_sweeps};
 use urdfcal::params::Registry;
-use urdfcal::sim::{self, Scenario, SimOptions, Simulation};
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum ScenarioArg {
-    /// The paper's Table 3 on Baxter's left arm (base -> left_wrist, tool point row 8).
-    PaperTable3,
-    /// Table 3 plus the paper's Table 1 orientations in the truth.
-    PaperTable1,
-    /// Random perturbations of the chosen chain (--sigma-pos-mm, --sigma-rot-mrad).
-    Random,
-}
+use urdfcal::sim::{self, Scenario, ScenarioKind, SimOptions, Simulation};
 
 /// Options shared by `simulate`, `demo` and `study`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct SimArgs {
     /// Which truth to simulate.
-    #[arg(long, value_enum, default_value = "paper-table3")]
-    pub scenario: ScenarioArg,
+    #[arg(long, default_value = "paper-table3", value_parser = choices(&ScenarioKind::ALL, ScenarioKind::as_str, ScenarioKind::description))]
+    pub scenario: ScenarioKind,
     /// Identification poses.
     #[arg(long, default_value_t = 150)]
     pub n_identify: usize,
@@ -75,9 +65,9 @@ impl SimArgs {
 
     pub fn scenario(&self) -> Scenario {
         match self.scenario {
-            ScenarioArg::PaperTable3 => Scenario::PaperTable3,
-            ScenarioArg::PaperTable1 => Scenario::PaperTable1,
-            ScenarioArg::Random => Scenario::Random {
+            ScenarioKind::PaperTable3 => Scenario::PaperTable3,
+            ScenarioKind::PaperTable1 => Scenario::PaperTable1,
+            ScenarioKind::Random => Scenario::Random {
                 sigma_pos_m: self.sigma_pos_mm * 1e-3,
                 sigma_rot_rad: self.sigma_rot_mrad * 1e-3,
             },
@@ -97,7 +87,7 @@ impl SimArgs {
                 }
                 sim::paper_robot(
                     &urdfcal::urdf::Urdf::baxter(),
-                    self.scenario == ScenarioArg::PaperTable1,
+                    self.scenario == ScenarioKind::PaperTable1,
                 )
             }
             Scenario::Random {
@@ -109,8 +99,8 @@ impl SimArgs {
                 sim::random_robot(&urdf, &base, &tip, tool.point(), sigma_pos_m, sigma_rot_rad, self.seed)
             }
         }
-        .map_err(CliError::input)?;
-        sim::simulate(r, &opts).map_err(CliError::input)
+        ?;
+        Ok(sim::simulate(r, &opts)?)
     }
 }
 
@@ -180,19 +170,18 @@ pub fn truth_json(s: &Simulation, args: &SimArgs) -> serde_json::Value {
         .zip(t.iter())
         .map(|(p, v)| (p.name.clone(), json!(v)))
         .collect();
-    let lt = chain.layout().tool();
     let origins: serde_json::Map<String, serde_json::Value> = chain
         .origins(t.as_slice())
         .into_iter()
         .map(|(j, o)| (j, json!({"xyz": o.xyz.as_slice(), "rpy": o.rpy.as_slice()})))
         .collect();
     json!({
-        "scenario": format!("{:?}", args.scenario),
+        "scenario": args.scenario.as_str(),
         "seed": args.seed,
         "noise_m": args.noise_mm * 1e-3,
         "base": chain.base_link,
         "tip": chain.tip_link,
-        "tool": [t[lt], t[lt + 1], t[lt + 2]],
+        "tool": t.tool().as_slice(),
         "parameters": params,
         "origins": origins,
     })

@@ -1,13 +1,14 @@
 //! `urdfcal study`: Monte Carlo over seeded trials, every method against the bound.
 
-use crate::cmd::simulate::{ScenarioArg, SimArgs};
+use crate::cmd::simulate::SimArgs;
 use crate::common::{CliError, CliResult, RobotArgs, ToolArgs};
 use crate::table::Table;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use urdfcal::report::noise_floor_mean;
-use urdfcal::sim::study::{all_methods, median_band, run_trials, Trial};
-use urdfcal::sim::{self, Scenario};
+use urdfcal::calibrate::compare::all_methods;
+use urdfcal::calibrate::study::{median_band, run_trials, Trial};
+use urdfcal::sim::{self, Scenario, ScenarioKind};
 use urdfcal::urdf::Urdf;
 
 #[derive(clap::Args)]
@@ -55,13 +56,12 @@ pub fn run(a: Args) -> CliResult {
             sigma_rot_rad,
         } => sim::random_robot(&urdf, &base, &tip, tool, sigma_pos_m, sigma_rot_rad, seed),
     };
-    let trials = run_trials(robot, &opts, &methods, a.sim.seed, a.trials, || bar.inc(1))
-        .map_err(CliError::input)?;
+    let trials = run_trials(robot, &opts, &methods, a.sim.seed, a.trials, || bar.inc(1))?;
     bar.finish_and_clear();
     let rows = summarise(&trials);
     if a.json {
         let out = json!({
-            "scenario": format!("{:?}", a.sim.scenario),
+            "scenario": a.sim.scenario.as_str(),
             "trials": a.trials,
             "seed": a.sim.seed,
             "noise_m": sigma,
@@ -77,7 +77,7 @@ pub fn run(a: Args) -> CliResult {
         return Ok(());
     }
     println!(
-        "{} trials of scenario {:?} (seeds {}..{}), {} + {} poses, noise {} mm per axis",
+        "{} trials of scenario {} (seeds {}..{}), {} + {} poses, noise {} mm per axis",
         a.trials,
         a.sim.scenario,
         a.sim.seed,
@@ -86,7 +86,7 @@ pub fn run(a: Args) -> CliResult {
         opts.n_validate,
         a.sim.noise_mm
     );
-    if a.sim.scenario == ScenarioArg::Random {
+    if a.sim.scenario == ScenarioKind::Random {
         println!(
             "random truth: σ = {} mm on translations and the tool, {} mrad on orientations",
             a.sim.sigma_pos_mm, a.sim.sigma_rot_mrad

@@ -4,6 +4,7 @@ use crate::common::{note_ignored, write_derived, CliError, CliResult, RobotArgs,
 use crate::table::Table;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
+use urdfcal::calibrate::report::CalibrationReport;
 use urdfcal::data::PoseSet;
 use urdfcal::report::{ErrorStats, PoseErrors};
 
@@ -27,72 +28,31 @@ pub struct Args {
     json: bool,
 }
 
-/// Tool point and base frame (`world_from_base` translation and rotation vector) from a
-/// `calibrate` report.
-/// The tool point, and the base frame (translation, rotation vector) if estimated.
-pub type ReportFrames = ([f64; 3], Option<([f64; 3], [f64; 3])>);
-
-pub fn frames_from_report(path: &Path) -> CliResult<ReportFrames> {
+/// Reads a `calibrate` report (a UTF-8 byte-order mark is skipped).
+pub fn read_report(path: &Path) -> CliResult<CalibrationReport> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::input(format!("{file}: cannot read: {e}")))?;
-    let v: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| CliError::input(format!("{file}:{}:{}: {e}", e.line(), e.column())))?;
-    let vec3 = |v: &serde_json::Value, key: &str| -> CliResult<[f64; 3]> {
-        let a = v
-            .as_array()
-            .filter(|a| a.len() == 3)
-            .and_then(|a| {
-                let x: Vec<f64> = a.iter().filter_map(|x| x.as_f64()).collect();
-                (x.len() == 3).then(|| [x[0], x[1], x[2]])
-            })
-            .ok_or_else(|| {
-                CliError::input(format!(
-                    "{file}: '{key}' must be an array of 3 numbers (metres)"
-                ))
-            })?;
-        Ok(a)
-    };
-    let tool = vec3(
-        v.get("tool").ok_or_else(|| {
-            CliError::with_hint(
-                format!("{file}: no 'tool' key"),
-                "pass a report written by `urdfcal calibrate --report`",
-            )
-        })?,
-        "tool",
-    )?;
-    let base = match v.get("base_frame") {
-        None | Some(serde_json::Value::Null) => None,
-        Some(b) => Some((
-            vec3(&b["xyz"], "base_frame.xyz")?,
-            vec3(&b["rotation_vector"], "base_frame.rotation_vector")?,
-        )),
-    };
-    Ok((tool, base))
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    serde_json::from_str(text).map_err(|e| {
+        CliError::with_hint(
+            format!("{file}:{}:{}: not a calibrate report: {e}", e.line(), e.column()),
+            "pass a report written by `urdfcal calibrate --report`",
+        )
+    })
 }
 
 pub fn run(a: Args) -> CliResult {
     let r = a.robot.load()?;
     let chain = &r.chain;
     let mut params = chain.nominal_params(a.tool.point());
-    let lay = chain.layout();
     if let Some(rep) = &a.report {
         if a.tool.tool.is_some() {
             return Err(CliError::input(
                 "give the tool point either with --tool or through --report, not both",
             ));
         }
-        let (tool, base) = frames_from_report(rep)?;
-        for k in 0..3 {
-            params[lay.tool() + k] = tool[k];
-        }
-        if let Some((xyz, rv)) = base {
-            for k in 0..3 {
-                params[lay.base_xyz() + k] = xyz[k];
-                params[lay.base_rot() + k] = rv[k];
-            }
-        }
+        params = read_report(rep)?.frames_on(chain);
     }
     let names = chain.joint_names();
     let poses = PoseSet::from_path(&a.poses, &names)?;

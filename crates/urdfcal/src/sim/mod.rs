@@ -243,7 +243,7 @@ pub fn paper_robot(baxter: &Urdf, with_table1: bool) -> Result<SimRobot, SimErro
     let nominal = Urdf::parse(&nominal_text, "nominal.urdf")?;
     let actual = Urdf::parse(&actual_text, "actual.urdf")?;
     let chain = Chain::new(&nominal, "base", paper::TIP)?;
-    let nominal_params = chain.nominal_params(mm(paper::TABLE3_NOMINAL_MM[7]));
+    let nominal_params = chain.nominal_params(paper::tool_m());
     let true_params = params_from_urdf(&nominal, &chain, &actual, mm(paper::TABLE3_ACTUAL_MM[7]))?;
     Ok(SimRobot {
         nominal,

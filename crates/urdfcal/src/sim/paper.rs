@@ -14,6 +14,20 @@ pub const JOINTS: [&str; 7] = [
 /// The tip link of the paper's chain.
 pub const TIP: &str = "left_wrist";
 
+/// The paper's nominal tool point (its P8, Table 3 row 8) in the [`TIP`] frame,
+/// metres.
+pub fn tool_m() -> nalgebra::Vector3<f64> {
+    let [x, y, z] = TABLE3_NOMINAL_MM[7];
+    nalgebra::Vector3::new(x, y, z) * 1e-3
+}
+
+/// The paper's set-up as command-line options: `--tip left_wrist --tool X,Y,Z`.
+pub fn chain_flags() -> String {
+    let t = tool_m();
+    let f = crate::urdf::write::format_number;
+    format!("--tip {TIP} --tool {},{},{}", f(t.x), f(t.y), f(t.z))
+}
+
 /// The fixed joint that row 1 composes with `left_s0`.
 pub const MOUNT_JOINT: &str = "left_torso_arm_mount";
 
