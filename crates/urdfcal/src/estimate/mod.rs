@@ -11,7 +11,7 @@
 //! (`P0`, `Q`, `R` and the update form), [`StepNoise`] (per-step `R`) and
 //! [`EstimateError`].
 //!
-//! The key identity, tested in `tests/estimate_kf.rs`: with `Q = 0` the Kalman filter
+//! The key identity, tested in `tests/estimate/estimate_kf.rs`: with `Q = 0` the Kalman filter
 //! from `x0` with prior `P0` is the batch solution of
 //! `min ‖x − x0‖²_{P0⁻¹} + Σ_k ‖z_k − H_k x − d_k‖²_{R_k⁻¹}`
 //! ([`lsq::solve_with_prior`]); with a vague `P0` it is ordinary least squares.

@@ -1,6 +1,6 @@
 //! Unit tests of the writer on hand-built [`Urdf`] values (positions found with
 //! `str::find`, independent of the parser). Golden tests on parsed text live in
-//! `tests/urdf_write.rs`.
+//! `tests/urdf/urdf_write.rs`.
 #![allow(clippy::approx_constant)] // Baxter's URDF writes π/2 as 1.57079632679.
 use super::*;
 use crate::urdf::{JointKind, Loc, OriginLoc};

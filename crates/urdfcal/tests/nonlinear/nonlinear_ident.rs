@@ -1,9 +1,7 @@
 //! The identifiability analysis `lm` and `ekf` start with: which parameters are fixed,
 //! in which order, and why.
 #![allow(clippy::result_large_err)] // CalibError is the library's error type.
-mod nonlinear_common;
-
-use nonlinear_common::*;
+use crate::nonlinear_common::*;
 use urdfcal::calibrate::nonlinear::identifiability;
 use urdfcal::calibrate::nonlinear::select::{fix_order, fix_priority};
 use urdfcal::calibrate::{CalibError, Selection};

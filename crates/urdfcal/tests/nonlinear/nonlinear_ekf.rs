@@ -1,8 +1,6 @@
 //! The EKF over the same parameters as LM: single-pass linearisation error on
 //! noise-free data, iterated passes to 1e-9, and the default settings on noisy data.
-mod nonlinear_common;
-
-use nonlinear_common::*;
+use crate::nonlinear_common::*;
 use urdfcal::calibrate::{EkfConfig, EkfPreset, Method};
 use urdfcal::model::Chain;
 use urdfcal::params::Group;

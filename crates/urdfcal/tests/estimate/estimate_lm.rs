@@ -1,9 +1,7 @@
 //! Levenberg–Marquardt solver: closed forms, certified reference data, noise-free
 //! recovery, Monte Carlo covariance, robust losses, terminations, large problems.
 
-mod lm_common;
-
-use lm_common::{arm30_params, identifiable_params, jacobian_error, stacked, Arm, Param};
+use crate::lm_common::{arm30_params, identifiable_params, jacobian_error, stacked, Arm, Param};
 use nalgebra::{DMatrix, DMatrixViewMut, DVector, DVectorViewMut};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

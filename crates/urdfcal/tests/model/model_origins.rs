@@ -1,8 +1,6 @@
 //! `Chain::origins` round trip: a URDF carrying the corrected origins has, at its
 //! nominal parameters, the forward kinematics of the perturbed parameter vector.
-mod common;
-
-use common::*;
+use crate::common::*;
 use nalgebra::Vector3;
 use urdfcal::model::Chain;
 use urdfcal::urdf::Urdf;

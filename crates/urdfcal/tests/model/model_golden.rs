@@ -1,8 +1,6 @@
 //! Forward kinematics against Pinocchio's (tests/data/golden_fk_*.json, format in that
 //! folder's README), and the embedded Baxter's chains.
-mod common;
-
-use common::*;
+use crate::common::*;
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
 use urdfcal::model::Chain;

@@ -1,9 +1,7 @@
 //! Base frame registration: poses measured in a tracker frame 0.5 m and 0.3 rad away
 //! from the robot's base are calibrated when the `base` group is selected.
-mod nonlinear_common;
-
+use crate::nonlinear_common::*;
 use nalgebra::{DVector, Isometry3, Vector3};
-use nonlinear_common::*;
 use urdfcal::model::Chain;
 use urdfcal::params::{Group, Registry};
 use urdfcal::report::calibration::CalibrationReport;

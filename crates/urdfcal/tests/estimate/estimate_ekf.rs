@@ -1,9 +1,7 @@
 //! Extended Kalman filter: equals the KF on linear models, converges on a rotation
 //! fit (checked against a closed form and an independent Gauss–Newton).
 
-mod estimate_common;
-
-use estimate_common::*;
+use crate::estimate_common::*;
 use nalgebra::{DMatrix, DMatrixViewMut, DVector, DVectorViewMut, Matrix3, Rotation3, Vector3};
 use urdfcal::estimate::ekf::{self, EkfOptions, MeasurementModel};
 use urdfcal::estimate::{kf, EstimateError, KfSettings, LinearSystem};

@@ -1,8 +1,6 @@
 //! Robust LM: gross outliers among the poses are down-weighted, listed, and do not
 //! spoil the estimate.
-mod nonlinear_common;
-
-use nonlinear_common::*;
+use crate::nonlinear_common::*;
 use urdfcal::estimate::lm::Loss;
 use urdfcal::params::Group;
 use urdfcal::report::PoseErrors;

@@ -1,9 +1,7 @@
 //! Identifiability analysis: exact dependencies, zero columns, scaling and permutation
 //! invariance, too few rows, near-dependencies, and the arm model's along-axis parameter.
 
-mod lm_common;
-
-use lm_common::{identifiable_params, stacked, Arm, Param};
+use crate::lm_common::{identifiable_params, stacked, Arm, Param};
 use nalgebra::{DMatrix, DVector};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

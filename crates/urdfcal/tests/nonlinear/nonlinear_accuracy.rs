@@ -1,7 +1,7 @@
 //! Accuracy against the estimation bound: the paper's simulation with the Table 1
 //! orientations in the truth, σ = 1 mm, 150 identification + 150 validation poses,
-//! 20 seeded trials (`URDFCAL_TRIALS=100 cargo test --release --test nonlinear_accuracy
-//! -- --nocapture` for more).
+//! 20 seeded trials (`URDFCAL_TRIALS=100 cargo test --release --test nonlinear
+//! nonlinear_accuracy -- --nocapture` for more).
 //!
 //! LM over positions, orientations and the tool point must reach a median validation
 //! error vs the truth within 10 % of the bound's median (the bound `σ²(JᵀJ)⁻¹` over the

@@ -1,7 +1,5 @@
 //! Forward kinematics against a naive, independent implementation.
-mod common;
-
-use common::*;
+use crate::common::*;
 use nalgebra::Vector3;
 use urdfcal::model::{Chain, Kinematics};
 use urdfcal::urdf::Urdf;

@@ -1,8 +1,6 @@
 //! Both kinds of data in one estimate: the sweeps' measured axis directions enter LM
 //! as prior rows (2 per joint, weighted by the plane fits' covariances).
-mod nonlinear_common;
-
-use nonlinear_common::*;
+use crate::nonlinear_common::*;
 use urdfcal::calibrate::nonlinear::axis_prior::AxisGeometry;
 use urdfcal::params::{Group, Registry};
 use urdfcal::report::PoseErrors;

@@ -1,7 +1,5 @@
 //! Chain extraction: structure, folding of fixed joints, and errors for bad chains.
-mod common;
-
-use common::*;
+use crate::common::*;
 use nalgebra::{Isometry3, Vector3};
 use urdfcal::model::{Chain, ChainError, Motion};
 use urdfcal::urdf::JointKind;

@@ -1,8 +1,6 @@
 //! Weighted least squares against closed forms, an SVD solution and Monte Carlo.
 
-mod estimate_common;
-
-use estimate_common::*;
+use crate::estimate_common::*;
 use nalgebra::{DMatrix, DVector};
 use urdfcal::estimate::lsq::{self, LsqOptions, SigmaSource};
 use urdfcal::estimate::{EstimateError, LinearSystem};

@@ -8,10 +8,8 @@
 //! computed here independently by moving each joint's twist about its axis and slide
 //! along it into the next frame (Baxter: every axis is z and no fixed joint sits
 //! between two arm joints), and the w2 tilt into w2's origin and the tool point.
-mod nonlinear_common;
-
+use crate::nonlinear_common::*;
 use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
-use nonlinear_common::*;
 use urdfcal::calibrate::nonlinear::identifiability;
 use urdfcal::model::{so3, Chain};
 use urdfcal::params::scheme::paper_scheme;

@@ -2,10 +2,8 @@
 //! against central finite differences, on the test robot (tilted axes, a prismatic
 //! joint, fixed joints in between) and on Baxter, at perturbed parameters (offsets and
 //! base rotation included).
-mod nonlinear_common;
-
+use crate::nonlinear_common::*;
 use nalgebra::{DMatrix, DVector, DVectorViewMut, Matrix3, Unit, Vector3};
-use nonlinear_common::*;
 use urdfcal::calibrate::nonlinear::axis_prior::{AxisGeometry, AxisPrior};
 use urdfcal::calibrate::nonlinear::problem::Problem;
 use urdfcal::estimate::lm::LeastSquaresProblem;

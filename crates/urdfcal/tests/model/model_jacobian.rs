@@ -1,8 +1,6 @@
 //! Analytic Jacobians against central finite differences, at random poses and random
 //! non-zero parameter vectors (orientation errors, offsets, base rotation included).
-mod common;
-
-use common::*;
+use crate::common::*;
 use nalgebra::{Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3};
 use urdfcal::model::Chain;
 use urdfcal::urdf::Urdf;

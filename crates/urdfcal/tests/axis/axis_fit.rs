@@ -1,8 +1,7 @@
 //! Axis fit on noise-free and hand-computable data; sign conventions; degenerate input.
 
-mod axis_common;
-
-use axis_common::{angle, random_axis, random_rotation, random_unit, Circle};
+use crate::axis_common;
+use crate::axis_common::{angle, random_axis, random_rotation, random_unit, Circle};
 use nalgebra::{Point3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -1,8 +1,6 @@
 //! Linear Kalman filter against batch least squares and its own invariants.
 
-mod estimate_common;
-
-use estimate_common::*;
+use crate::estimate_common::*;
 use nalgebra::{DMatrix, DVector, Matrix3xX, SMatrix};
 use urdfcal::estimate::lsq::{self, LsqOptions, SigmaSource};
 use urdfcal::estimate::{

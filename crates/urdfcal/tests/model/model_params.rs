@@ -1,7 +1,5 @@
 //! The parameter registry: names, groups, units, and group names.
-mod common;
-
-use common::*;
+use crate::common::*;
 use urdfcal::model::Chain;
 use urdfcal::params::{Group, ParamKind, Registry, Unit};
 

@@ -2,10 +2,8 @@
 //! offset into a rotation of its origin about the axis (a prismatic one into a shift
 //! along it), so the patched file, re-parsed, with zero offsets has the forward
 //! kinematics of the estimate.
-mod nonlinear_common;
-
+use crate::nonlinear_common::*;
 use nalgebra::DVector;
-use nonlinear_common::*;
 use urdfcal::calibrate::nonlinear::identifiability;
 use urdfcal::model::Chain;
 use urdfcal::params::Group;

@@ -9,9 +9,7 @@
 //! The median solves `P = 1/2`; the integrand is smooth and periodic, so the trapezoid
 //! rule converges exponentially. None of this uses the fitting code.
 
-mod axis_common;
-
-use axis_common::{angle, gauss, random_rotation, Circle};
+use crate::axis_common::{angle, gauss, random_rotation, Circle};
 use nalgebra::{Matrix2, Point3, Vector2, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
