@@ -18,7 +18,7 @@
 //! 8. [`problem`]: the measurement models the estimators fit (residual blocks per
 //!    measurement kind, the paper's linear position model).
 //! 9. [`report`]: error statistics, the noise floor, information → covariance → bound.
-//! 10. [`calibrate`]: the top layer: one calibration (dispatch to the stages), every
+//! 10. [`mod@calibrate`]: the top layer: one calibration (dispatch to the stages), every
 //!     method on one data set, studies over simulations, the JSON report.
 //!
 //! Each stage imports only from the stages above it. A dependable SVD (nalgebra 0.34's
@@ -46,6 +46,7 @@
 // once per failed call, never in a hot loop, so their size does not matter.
 #![allow(clippy::result_large_err)]
 #![forbid(unsafe_code)]
+#![deny(missing_docs)]
 
 pub mod axis;
 pub mod calibrate;

@@ -24,14 +24,20 @@ use serde::{Deserialize, Serialize};
 /// and the joint vector at which it was measured.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeasuredAxis {
+    /// Index of the movable joint in [`Chain::joints`].
     pub joint: usize,
+    /// Measured axis direction in the world (measurement) frame, signed by the
+    /// right-hand rule of increasing joint angle.
     pub direction: Unit<Vector3<f64>>,
+    /// Joint vector of the sweep (rad, or m for prismatic joints; one value per movable
+    /// joint); only the joints before `joint` matter (they orient its parent link).
     pub q: Vec<f64>,
 }
 
 /// What the conversion did for one joint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AxisCorrection {
+    /// Name of the corrected joint.
     pub joint: String,
     /// Angle between the model's axis before correction and the measured one, radians.
     pub angle_rad: f64,
@@ -51,20 +57,35 @@ pub const MAX_AXIS_ANGLE_RAD: f64 = std::f64::consts::FRAC_PI_2;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum OrientError {
+    /// The measured axis is more than [`MAX_AXIS_ANGLE_RAD`] from the model's axis.
     #[error(
         "joint '{joint}': the measured axis is {angle_deg:.1} deg from the model's axis \
          (more than {max_deg:.1} deg); if it is near 180 deg the sweep's angles decrease \
          along the file or the URDF axis points the other way"
     )]
     TooFar {
+        /// Name of the joint.
         joint: String,
+        /// Angle between the measured and the model's axis (degrees).
         angle_deg: f64,
+        /// The limit, [`MAX_AXIS_ANGLE_RAD`] in degrees.
         max_deg: f64,
     },
+    /// Two measured axes are for the same joint.
     #[error("joint '{joint}' is measured twice")]
-    Duplicate { joint: String },
+    Duplicate {
+        /// Name of the joint.
+        joint: String,
+    },
+    /// A measured axis's joint index is not in the chain, or its joint vector has the
+    /// wrong length.
     #[error("measured axis for joint index {joint}: the chain has {dof} joints, and the joint vector must have {dof} values")]
-    BadIndex { joint: usize, dof: usize },
+    BadIndex {
+        /// The joint index given.
+        joint: usize,
+        /// Number of movable joints of the chain.
+        dof: usize,
+    },
 }
 
 /// Updates the orientation errors `dφ` of the measured joints in `params` (a full

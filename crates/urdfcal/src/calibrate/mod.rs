@@ -11,7 +11,7 @@
 //!
 //! * [`Method::Axis`]: the screw-axis method alone: each swept joint's axis from a
 //!   plane fit, converted to the joint frame's orientation by walking the chain
-//!   ([`crate::axis::orient`]); positions stay nominal ([`linear`]).
+//!   ([`crate::axis::orient`]); positions stay nominal.
 //! * [`Method::Kf`]: the linear Kalman filter on the paper's identifiable position
 //!   parameters ([`crate::params::scheme`]: the origin coordinates not along their joint
 //!   axis, and the tool point), orientations nominal.

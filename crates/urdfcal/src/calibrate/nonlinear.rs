@@ -74,6 +74,9 @@
 //! assert!((cal.params.base_xyz().x - 0.5).abs() < 1e-9);
 //! assert!((cal.params.base_rotation_vector().z - 0.3).abs() < 1e-9);
 //! ```
+//!
+//! [`Group`]: crate::params::Group
+//! [`EkfConfig`]: crate::calibrate::EkfConfig
 
 use super::error::CalibError;
 use super::identify::{axis_priors, candidates, ident_options, pose_sigmas, select_on_data};

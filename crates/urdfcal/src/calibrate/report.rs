@@ -21,51 +21,79 @@ use std::collections::BTreeMap;
 /// One parameter: nominal value, estimate and standard error (SI units).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ParamEntry {
+    /// Parameter name, e.g. `left_s0.origin.x` (see [`crate::params::Registry`]).
     pub name: String,
+    /// Group the parameter belongs to.
     pub group: Group,
+    /// Unit of `nominal`, `estimate` and `std_error`.
     pub unit: Unit,
+    /// Value in the nominal model (m or rad).
     pub nominal: f64,
+    /// Calibrated value (m or rad); the nominal value when the parameter was not estimated.
     pub estimate: f64,
+    /// Standard error of the estimate (m or rad), when the method gives a covariance and
+    /// the parameter was estimated.
     pub std_error: Option<f64>,
+    /// Whether the parameter was estimated (else it kept its nominal value).
     pub estimated: bool,
 }
 
 /// Errors on one pose set before (nominal model) and after calibration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BeforeAfter {
+    /// The poses file, as named in [`PoseSet::file`].
     pub file: String,
+    /// Number of poses in the file.
     pub n_poses: usize,
+    /// Position errors of the nominal model.
     pub before: ErrorSummary,
+    /// Position errors of the calibrated model.
     pub after: ErrorSummary,
 }
 
 /// The tracker-to-base transform, when estimated: `world_from_base = Trans(xyz)·Exp(rotation_vector)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BaseFrame {
+    /// Base origin `b` in the measurement (tracker) frame (m).
     pub xyz: [f64; 3],
+    /// Base orientation `br` as a rotation vector (axis times angle, rad).
     pub rotation_vector: [f64; 3],
 }
 
 /// One sweep's fit, summarised.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepSummary {
+    /// Name of the swept joint.
     pub joint: String,
+    /// The reflector (target), when the file names several.
     pub target: Option<String>,
+    /// Number of measured points.
     pub n_points: usize,
+    /// Fitted axis direction in the measurement frame (unit vector), signed by the
+    /// right-hand rule of increasing joint angle.
     pub direction: [f64; 3],
+    /// Circle centre, a point on the axis, in the measurement frame (m).
     pub point_on_axis: [f64; 3],
+    /// Circle radius (m).
     pub radius_m: f64,
+    /// Max minus min signed distance of the points to the fitted plane (m).
     pub flatness_m: f64,
+    /// RMS distance of the points to the fitted plane (m).
     pub fit_rms_m: f64,
+    /// RMS of the in-plane circle residuals (m).
     pub circle_rms_m: f64,
+    /// Angle swept about the fitted axis (rad).
     pub sweep_rad: f64,
+    /// RMS angular error of the direction, `√trace(Cov)` (rad).
     pub direction_std_rad: f64,
+    /// Warnings of the fit (empty when it is clean).
     pub warnings: Vec<AxisWarning>,
 }
 
 /// The filter's estimate of each estimated parameter after every pose.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct KfHistory {
+    /// Names of the estimated parameters: the order of the rows of `steps`.
     pub parameters: Vec<String>,
     /// `steps[k][i]`: parameter `i` after `k` poses (`k = 0`: the start).
     pub steps: Vec<Vec<f64>>,
@@ -74,13 +102,16 @@ pub struct KfHistory {
 /// A fixed parameter and why.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FixedEntry {
+    /// Parameter name.
     pub name: String,
+    /// Why it was fixed.
     pub reason: String,
 }
 
 /// What the identifiability analysis decided (methods `lm`, `ekf`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct IdentSummary {
+    /// Parameters the analysis considered (the selected groups), in registry order.
     pub candidates: Vec<String>,
     /// Kept by the analysis at nominal; those of `fixed_after_fit` were fixed later, the
     /// rest are the estimated parameters.
@@ -91,6 +122,7 @@ pub struct IdentSummary {
     pub rank: usize,
     /// Rank of the model's Jacobian over random joint vectors (what perfect data give).
     pub structural_rank: usize,
+    /// `σ_max / σ_min` of the column-scaled kept columns (`None` if nothing is kept).
     pub condition_number: Option<f64>,
     /// Kept parameters whose standard error is strongly inflated by near-dependence.
     pub near_unidentifiable: Vec<String>,
@@ -101,32 +133,49 @@ pub struct IdentSummary {
 /// Everything `calibrate` reports.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CalibrationReport {
+    /// Version of urdfcal that wrote the report.
     pub urdfcal_version: String,
+    /// The method that ran (`axis`, `axis+kf`, `kf`, `lsq`, `lm`, `ekf`).
     pub method: String,
+    /// Kalman filter settings, for the methods `kf` and `axis+kf`.
     pub kf: Option<KfConfig>,
+    /// Pose measurement noise σ per coordinate (m) assumed by the calibration.
     pub sigma_m: f64,
+    /// Base link of the calibrated chain.
     pub base: String,
+    /// Tip link of the calibrated chain.
     pub tip: String,
     /// The estimated tool point, metres, in the tip frame.
     pub tool: [f64; 3],
+    /// Estimated base frame (`world_from_base`), when some base parameter was estimated.
     pub base_frame: Option<BaseFrame>,
+    /// Every parameter of the chain, in registry order.
     pub parameters: Vec<ParamEntry>,
     /// The corrected joint origins (joint name -> absolute `xyz`, `rpy`): the
     /// `origins` key of the file `urdfcal apply --corrections` reads, so the report
     /// itself can be given to `apply`.
     pub origins: BTreeMap<String, OriginCorrection>,
+    /// One entry per fitted sweep (axis methods, and `lm` when sweeps enter as priors).
     pub sweeps: Vec<SweepSummary>,
+    /// Measured axis of each swept joint and the orientation correction it gave.
     pub axes: Vec<JointAxis>,
+    /// Revolute joints without a sweep: they keep their nominal orientation.
     pub unswept: Vec<String>,
+    /// Errors on the identification poses, when poses were given.
     pub identify: Option<BeforeAfter>,
+    /// Errors on the validation poses, when given.
     pub validate: Option<BeforeAfter>,
     /// Mean error of a perfect model against the measurements, `2σ√(2/π)`.
     pub noise_floor_mean_m: f64,
     /// The estimation bound on the validation poses for the estimated parameters.
     pub bound: Option<Bound>,
+    /// The filter's estimate after every pose (methods `kf`, `axis+kf`, `ekf`).
     pub kf_history: Option<KfHistory>,
+    /// The identifiability analysis (methods `lm`, `ekf`).
     pub identifiability: Option<IdentSummary>,
+    /// What the Levenberg–Marquardt fit did (method `lm`).
     pub lm: Option<LmSummary>,
+    /// What the iterated EKF did (method `ekf`).
     pub ekf: Option<EkfSummary>,
 }
 

@@ -33,25 +33,56 @@ pub const MOVING_TOLERANCE: f64 = 1e-6;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum DataError {
+    /// The file cannot be opened or read, or is not valid CSV (e.g. a row with the
+    /// wrong number of cells).
     #[error("{file}: {message}")]
-    Io { file: String, message: String },
-    #[error("{file}: missing column '{column}'{}", hint_suffix(.hint))]
-    MissingColumn {
+    Io {
+        /// The file, with `:line` appended when the CSV reader knows the line.
         file: String,
-        column: String,
-        hint: Option<String>,
-    },
-    #[error("{file}: column '{column}' appears twice in the header")]
-    DuplicateColumn { file: String, column: String },
-    #[error("{file}:{line}: column '{column}': {message}")]
-    BadCell {
-        file: String,
-        line: usize,
-        column: String,
+        /// The operating system's or CSV reader's error.
         message: String,
     },
+    /// A required column is not in the header.
+    #[error("{file}: missing column '{column}'{}", hint_suffix(.hint))]
+    MissingColumn {
+        /// The file.
+        file: String,
+        /// Header name of the missing column, e.g. `x` or a joint name.
+        column: String,
+        /// What the column is for, or how to fix it, when there is something to say.
+        hint: Option<String>,
+    },
+    /// Two header cells have the same name.
+    #[error("{file}: column '{column}' appears twice in the header")]
+    DuplicateColumn {
+        /// The file.
+        file: String,
+        /// The repeated header name.
+        column: String,
+    },
+    /// One cell is wrong: empty, not a finite number, implausible (millimetres where
+    /// metres are expected, a non-positive `sigma`), an unknown joint name, or a joint
+    /// other than the swept one moving during a sweep.
+    #[error("{file}:{line}: column '{column}': {message}")]
+    BadCell {
+        /// The file.
+        file: String,
+        /// Line of the row in the file (1-based).
+        line: usize,
+        /// Header name of the cell's column.
+        column: String,
+        /// What is wrong with the value.
+        message: String,
+    },
+    /// The file as a whole is unusable (empty, no data rows, a sweep with too few
+    /// distinct points, ...).
     #[error("{file}: {message}")]
-    Invalid { file: String, message: String },
+    Invalid {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 fn hint_suffix(hint: &Option<String>) -> String {

@@ -35,10 +35,12 @@ impl PoseSet {
         self.lines.len()
     }
 
+    /// Whether there are no poses.
     pub fn is_empty(&self) -> bool {
         self.lines.is_empty()
     }
 
+    /// Number of joints per pose (the length of each joint vector).
     pub fn dof(&self) -> usize {
         self.joint_names.len()
     }

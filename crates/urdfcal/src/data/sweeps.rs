@@ -17,16 +17,18 @@ pub struct Sweep {
     pub q: Vec<f64>,
     /// The moving joint's value at each point.
     pub angles: Vec<f64>,
-    /// Measured points (metres).
+    /// Measured points in the measurement (tracker) frame (metres).
     pub points: Vec<Point3<f64>>,
     /// File line of each point.
     pub lines: Vec<usize>,
 }
 
 impl Sweep {
+    /// Number of measured points.
     pub fn len(&self) -> usize {
         self.points.len()
     }
+    /// Whether the sweep has no point.
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
     }
@@ -39,9 +41,13 @@ impl Sweep {
 /// All sweeps of a file, grouped by (joint, target) in order of first appearance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepSet {
+    /// File name used in messages.
     pub file: String,
+    /// The joint columns, in the order of each sweep's joint vectors `q`.
     pub joint_names: Vec<String>,
+    /// One per (joint, target), in order of first appearance.
     pub sweeps: Vec<Sweep>,
+    /// Header columns that were not used.
     pub ignored_columns: Vec<String>,
 }
 
@@ -200,6 +206,7 @@ impl SweepSet {
         Self::read(std::io::BufReader::new(f), &file, joint_names)
     }
 
+    /// Number of joint columns (the length of each joint vector).
     pub fn dof(&self) -> usize {
         self.joint_names.len()
     }

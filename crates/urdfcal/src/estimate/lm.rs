@@ -214,6 +214,7 @@ pub struct LmReport {
     pub evaluations: usize,
     /// Residual + Jacobian passes (the start and every accepted step).
     pub jacobian_evaluations: usize,
+    /// Why the solver stopped.
     pub termination: Termination,
     /// One record per trial step.
     pub history: Vec<IterationRecord>,
@@ -223,6 +224,7 @@ pub struct LmReport {
     pub blocks: usize,
     /// σ used for the covariance.
     pub sigma: Option<f64>,
+    /// Whether `sigma` was given, estimated or is unavailable.
     pub sigma_source: SigmaSource,
     /// `σ² (JᵀWJ)⁻¹` at `x` (pseudo-inverse when rank-deficient); `None` without σ.
     pub covariance: Option<DMatrix<f64>>,
@@ -245,22 +247,45 @@ pub struct LmReport {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum LmError {
+    /// [`LeastSquaresProblem::n_params`] is 0.
     #[error("the problem has no parameters")]
     NoParameters,
+    /// The start vector's length is not the number of parameters.
     #[error("the start vector has {got} entries but the problem has {expected} parameters")]
-    DimensionMismatch { expected: usize, got: usize },
+    DimensionMismatch {
+        /// Number of parameters of the problem.
+        expected: usize,
+        /// Length of the start vector.
+        got: usize,
+    },
+    /// The start vector contains NaN or an infinity.
     #[error("start vector entry {index} is not finite ({value})")]
-    NonFiniteStart { index: usize, value: f64 },
+    NonFiniteStart {
+        /// Index of the entry.
+        index: usize,
+        /// The entry.
+        value: f64,
+    },
+    /// A residual or Jacobian entry is not finite where the Jacobian is evaluated (the
+    /// start or an accepted point; at a trial point a non-finite residual only rejects
+    /// the step).
     #[error("block {block}, row {row}: {what} is not finite")]
     NonFinite {
+        /// Block (0-based).
         block: usize,
+        /// Row within the block (0-based).
         row: usize,
+        /// `residual` or `Jacobian column <k>`.
         what: String,
     },
+    /// A field of [`LmOptions`] (or the loss threshold) is out of range.
     #[error("invalid option {name} = {value}: {reason}")]
     InvalidOption {
+        /// Field name, e.g. `ftol` or `loss threshold`.
         name: &'static str,
+        /// The value given.
         value: f64,
+        /// The accepted range, e.g. `must be finite and positive`.
         reason: &'static str,
     },
 }

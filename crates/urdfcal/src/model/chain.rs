@@ -27,7 +27,10 @@ use crate::urdf::{JointKind, Limit, Origin, Urdf};
 /// A serial chain from `base_link` to `tip_link`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chain {
+    /// URDF link the chain starts from: the frame `F_0`, placed in the measurement frame
+    /// by the base parameters.
     pub base_link: String,
+    /// URDF link the chain ends at; the tool point is fixed in its frame.
     pub tip_link: String,
     /// Name of the URDF file the chain came from (for messages).
     pub file_name: String,
@@ -55,9 +58,11 @@ pub enum Motion {
 /// A movable joint of a chain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainJoint {
+    /// URDF joint name.
     pub name: String,
     /// Index into `Urdf::joints`.
     pub urdf_index: usize,
+    /// Rotation (revolute, continuous) or translation (prismatic).
     pub motion: Motion,
     /// A URDF `continuous` joint (revolute without limits).
     pub continuous: bool,
@@ -69,12 +74,15 @@ pub struct ChainJoint {
     /// joint's child link (or the base link, for the first joint) to this joint's
     /// parent link. Identity if none.
     pub prev_from_parent: Isometry3<f64>,
+    /// The URDF `<limit>`, if any (rad, or m for prismatic joints); for continuous joints
+    /// its bounds mean nothing.
     pub limit: Option<Limit>,
 }
 
 /// A link on the path of a chain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainLink {
+    /// URDF link name.
     pub name: String,
     /// Index of the last movable joint before this link (None: before the first).
     pub after_joint: Option<usize>,
@@ -224,6 +232,7 @@ impl Chain {
         self.links.iter().position(|l| l.name == name)
     }
 
+    /// Layout of the chain's full parameter vector (`7 n + 9` slots).
     pub fn layout(&self) -> Layout {
         Layout {
             n_joints: self.joints.len(),

@@ -9,9 +9,11 @@ pub enum ChainError {
     /// The base or tip link is not in the URDF.
     #[error("{file}: no link named '{link}' (the chain's {role}){}", did_you_mean(.suggestions))]
     UnknownLink {
+        /// Name of the URDF file (see [`crate::urdf::Urdf::file_name`]).
         file: String,
         /// `"base"` or `"tip"`.
         role: &'static str,
+        /// The link name that was given.
         link: String,
         /// Link names close to the one given (edit distance or substring).
         suggestions: Vec<String>,
@@ -19,8 +21,11 @@ pub enum ChainError {
     /// The tip cannot be reached from the base by walking parent links.
     #[error("{file}: no chain from base '{base}' to tip '{tip}': {relation}; {}", reachable_list(.base, .reachable))]
     NoPath {
+        /// Name of the URDF file (see [`crate::urdf::Urdf::file_name`]).
         file: String,
+        /// The base link given.
         base: String,
+        /// The tip link given.
         tip: String,
         /// Where the tip sits relative to the base, in words (e.g. "'base' hangs below
         /// 'torso', so the tip is above the base: swap them").
@@ -31,10 +36,15 @@ pub enum ChainError {
     /// A floating or planar joint lies on the path.
     #[error("{}: joint '{joint}' on the chain {chain} is {}; only revolute, continuous, prismatic and fixed joints can be in a calibrated chain", at(.file, *.line, *.col), .kind.as_str())]
     UnsupportedJoint {
+        /// Name of the URDF file (see [`crate::urdf::Urdf::file_name`]).
         file: String,
+        /// Line (1-based) of the `<joint>` element; 0 when unknown.
         line: u32,
+        /// Column (1-based) of the `<joint>` element.
         col: u32,
+        /// Name of the offending joint.
         joint: String,
+        /// Its type: floating or planar.
         kind: JointKind,
         /// `"base -> tip"`.
         chain: String,
@@ -42,29 +52,45 @@ pub enum ChainError {
     /// A mimic joint lies on the path (its angle is not an independent coordinate).
     #[error("{}: joint '{joint}' ({}) on the chain {chain} mimics joint '{mimicked}'; mimic joints cannot be in a calibrated chain", at(.file, *.line, *.col), .kind.as_str())]
     MimicJoint {
+        /// Name of the URDF file (see [`crate::urdf::Urdf::file_name`]).
         file: String,
+        /// Line (1-based) of the `<joint>` element; 0 when unknown.
         line: u32,
+        /// Column (1-based) of the `<joint>` element.
         col: u32,
+        /// Name of the mimic joint.
         joint: String,
+        /// Its type.
         kind: JointKind,
+        /// Name of the joint it follows.
         mimicked: String,
         /// `"base -> tip"`.
         chain: String,
     },
     /// Walking up from the tip came back to a link already visited.
     #[error("{file}: the joints above link '{link}' form a loop")]
-    Loop { file: String, link: String },
+    Loop {
+        /// Name of the URDF file (see [`crate::urdf::Urdf::file_name`]).
+        file: String,
+        /// The tip link the walk started from.
+        link: String,
+    },
 }
 
 /// A parameter vector or joint vector of the wrong length for a chain.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ModelError {
+    /// The parameter vector's length is not `7 n + 9` for the chain's `n` movable joints.
     #[error("parameter vector has {got} entries, the chain {base} -> {tip} needs {expected} (7 per movable joint + 9)")]
     ParamCount {
+        /// Base link of the chain.
         base: String,
+        /// Tip link of the chain.
         tip: String,
+        /// Length the chain needs.
         expected: usize,
+        /// Length given.
         got: usize,
     },
 }

@@ -27,6 +27,7 @@
 /// Indices into the full parameter vector of a chain with `n_joints` movable joints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Layout {
+    /// Number of movable joints of the chain.
     pub n_joints: usize,
 }
 

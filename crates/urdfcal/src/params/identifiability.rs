@@ -92,8 +92,11 @@ impl Default for IdentOptions {
 /// A parameter with a coefficient (in unit-norm columns).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Component {
+    /// Column of the Jacobian (parameter index in the caller's order).
     pub index: usize,
+    /// Name of that column, from the `names` given to [`analyse`].
     pub name: String,
+    /// Coefficient on the unit-norm column (dimensionless, comparable across units).
     pub coefficient: f64,
 }
 
@@ -110,8 +113,11 @@ pub enum FixReason {
 /// A parameter to fix (not estimate).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FixedParam {
+    /// Column of the Jacobian (parameter index in the caller's order).
     pub index: usize,
+    /// Name of that column.
     pub name: String,
+    /// Zero column, or in the span of the kept columns.
     pub reason: FixReason,
     /// `J_s e_f ≈ Σ coefficient · J_s e_j` over kept columns (significant terms, largest
     /// first). Empty for a zero column.
@@ -134,7 +140,9 @@ pub struct Deficiency {
 /// Identifiability of one parameter.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ParamIdent {
+    /// Column of the Jacobian (parameter index in the caller's order).
     pub index: usize,
+    /// Name of that column.
     pub name: String,
     /// Norm of its column of `J` (in the column's own units).
     pub column_norm: f64,
@@ -151,8 +159,12 @@ pub struct ParamIdent {
 /// A kept parameter that is nearly a combination of other kept ones.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct NearUnidentifiable {
+    /// Column of the Jacobian (parameter index in the caller's order).
     pub index: usize,
+    /// Name of that column.
     pub name: String,
+    /// Factor by which correlation with the other kept parameters multiplies its
+    /// standard error (above [`IdentOptions::inflation_threshold`]).
     pub inflation: f64,
     /// Its best fit by the other kept columns (significant terms, largest first).
     pub correlated_with: Vec<Component>,
@@ -161,13 +173,17 @@ pub struct NearUnidentifiable {
 /// Result of [`analyse`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IdentReport {
+    /// Rows `m` of the Jacobian (measured coordinates).
     pub rows: usize,
+    /// Columns `n` of the Jacobian (parameters).
     pub columns: usize,
     /// Singular values of the column-scaled Jacobian, descending (`n` of them; zeros
     /// added when `m < n`).
     pub singular_values: Vec<f64>,
     /// Relative threshold used for the rank.
     pub rank_tol: f64,
+    /// Numerical rank of the column-scaled Jacobian: singular values above
+    /// `rank_tol · σ_max`.
     pub rank: usize,
     /// `σ_max / σ_min` of the column-scaled kept columns (`None` if nothing is kept).
     pub condition_number: Option<f64>,
@@ -189,23 +205,50 @@ pub struct IdentReport {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum IdentError {
+    /// The number of names differs from the number of Jacobian columns.
     #[error("{names} parameter names given for a Jacobian with {columns} columns")]
-    NameCount { names: usize, columns: usize },
+    NameCount {
+        /// Number of names given.
+        names: usize,
+        /// Number of columns of the Jacobian.
+        columns: usize,
+    },
+    /// A priority entry is not a column index.
     #[error("priority entry {index} is not a column (the Jacobian has {columns} columns)")]
-    PriorityOutOfRange { index: usize, columns: usize },
+    PriorityOutOfRange {
+        /// The offending entry.
+        index: usize,
+        /// Number of columns of the Jacobian.
+        columns: usize,
+    },
+    /// A column is listed twice in the priority.
     #[error("column {index} ({name}) appears twice in the priority list")]
-    PriorityDuplicate { index: usize, name: String },
+    PriorityDuplicate {
+        /// The repeated column.
+        index: usize,
+        /// Its name.
+        name: String,
+    },
+    /// The Jacobian contains NaN or an infinity.
     #[error("Jacobian entry (row {row}, column {col} = {name}) is not finite ({value})")]
     NonFinite {
+        /// Row of the entry (0-based).
         row: usize,
+        /// Column of the entry (0-based).
         col: usize,
+        /// Name of that column's parameter.
         name: String,
+        /// The entry.
         value: f64,
     },
+    /// A field of [`IdentOptions`] is out of range.
     #[error("invalid option {name} = {value}: {reason}")]
     InvalidOption {
+        /// Field name, e.g. `rank_tol`.
         name: &'static str,
+        /// The value given.
         value: f64,
+        /// The accepted range, e.g. `must lie in (0, 1)`.
         reason: &'static str,
     },
 }

@@ -52,6 +52,7 @@ pub enum Group {
 }
 
 impl Group {
+    /// All five groups, in the order their slots first appear in the full vector.
     pub const ALL: [Group; 5] = [
         Group::Positions,
         Group::Orientations,
@@ -85,6 +86,7 @@ impl fmt::Display for Group {
 )]
 #[non_exhaustive]
 pub struct ParseGroupError {
+    /// The text that was given, as given.
     pub input: String,
 }
 
@@ -105,12 +107,42 @@ impl FromStr for Group {
 /// What a slot of the full parameter vector means. `axis` is 0, 1, 2 for x, y, z.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ParamKind {
-    OriginXyz { joint: usize, axis: usize },
-    Dphi { joint: usize, axis: usize },
-    Offset { joint: usize },
-    BaseXyz { axis: usize },
-    BaseRot { axis: usize },
-    Tool { axis: usize },
+    /// Component of the origin translation `t_j` of a movable joint, in its parent link
+    /// frame (m): the URDF `xyz`.
+    OriginXyz {
+        /// Index of the movable joint in [`Chain::joints`].
+        joint: usize,
+        /// Component: 0, 1, 2 for x, y, z.
+        axis: usize,
+    },
+    /// Component of the orientation error `dphi_j`, a rotation vector applied after the
+    /// nominal URDF `rpy` (rad).
+    Dphi {
+        /// Index of the movable joint in [`Chain::joints`].
+        joint: usize,
+        /// Component: 0, 1, 2 for x, y, z.
+        axis: usize,
+    },
+    /// Joint offset `o_j`, added to the joint position (rad, or m for a prismatic joint).
+    Offset {
+        /// Index of the movable joint in [`Chain::joints`].
+        joint: usize,
+    },
+    /// Component of the base translation `b` in the measurement frame (m).
+    BaseXyz {
+        /// Component: 0, 1, 2 for x, y, z.
+        axis: usize,
+    },
+    /// Component of the base rotation vector `br` (rad).
+    BaseRot {
+        /// Component: 0, 1, 2 for x, y, z.
+        axis: usize,
+    },
+    /// Component of the tool point in the tip link frame (m).
+    Tool {
+        /// Component: 0, 1, 2 for x, y, z.
+        axis: usize,
+    },
 }
 
 impl ParamKind {
@@ -124,6 +156,7 @@ impl ParamKind {
         }
     }
 
+    /// The group the parameter belongs to.
     pub fn group(self) -> Group {
         match self {
             ParamKind::OriginXyz { .. } => Group::Positions,
@@ -159,22 +192,29 @@ impl Unit {
 /// One named parameter.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Param {
+    /// What the slot means.
     pub kind: ParamKind,
+    /// Name, e.g. `left_s0.origin.x`, `base.rz`, `tool.y` (module docs).
     pub name: String,
+    /// Its group (`kind.group()`).
     pub group: Group,
+    /// Unit of its value: metres or radians.
     pub unit: Unit,
 }
 
 /// All parameters of a chain; `params[i]` describes slot `i` of the full vector.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Registry {
+    /// Slot layout of the chain's full parameter vector.
     pub layout: Layout,
+    /// One entry per slot, in slot order.
     pub params: Vec<Param>,
 }
 
 const XYZ: [&str; 3] = ["x", "y", "z"];
 
 impl Registry {
+    /// The parameters of `chain`, in slot order.
     pub fn new(chain: &Chain) -> Registry {
         let layout = chain.layout();
         let mut params = Vec::with_capacity(layout.len());
@@ -232,10 +272,12 @@ impl Registry {
         Registry { layout, params }
     }
 
+    /// Number of slots: `7 n + 9` for `n` movable joints.
     pub fn len(&self) -> usize {
         self.params.len()
     }
 
+    /// Whether there are no slots (never, for a registry built by [`Registry::new`]).
     pub fn is_empty(&self) -> bool {
         self.params.is_empty()
     }

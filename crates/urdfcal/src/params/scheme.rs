@@ -31,6 +31,7 @@ use serde::Serialize;
 /// One row of the scheme: a joint and its origin coordinate along the joint axis.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SchemeRow {
+    /// URDF name of the movable joint.
     pub joint: String,
     /// The joint axis in the parent frame, `R(rpy) · axis`.
     pub axis_in_parent: [f64; 3],
@@ -50,6 +51,7 @@ pub struct SchemeRow {
 /// The paper's scheme for a chain.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PaperScheme {
+    /// One row per movable joint of the chain, base to tip.
     pub rows: Vec<SchemeRow>,
     /// 2 per joint frame.
     pub n_orientation: usize,

@@ -9,14 +9,19 @@ use serde::Serialize;
 /// Per-pose errors `p_model(q) − p_measured` (and against the truth when known).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PoseErrors {
+    /// `p_model(q_i) − p_measured,i` per pose, in the measurement frame (m).
     pub measured: Vec<Vector3<f64>>,
+    /// `p_model(q_i) − p_true,i` per pose (m), when the poses carry the noise-free
+    /// positions (simulated data).
     pub truth: Option<Vec<Vector3<f64>>>,
 }
 
 /// Summary statistics against the measurements and, when known, the truth.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct ErrorSummary {
+    /// Statistics of the errors against the measured positions.
     pub vs_measured: ErrorStats,
+    /// Statistics of the errors against the noise-free positions, when known.
     pub vs_truth: Option<ErrorStats>,
 }
 
@@ -37,6 +42,7 @@ impl PoseErrors {
         PoseErrors { measured, truth }
     }
 
+    /// Statistics of the error norms.
     pub fn summary(&self) -> ErrorSummary {
         ErrorSummary {
             vs_measured: ErrorStats::of_vectors(&self.measured),

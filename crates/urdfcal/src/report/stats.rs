@@ -6,10 +6,16 @@ use serde::Serialize;
 /// Mean, max, std and RMS of error norms (metres), and the count.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct ErrorStats {
+    /// Number of errors (poses).
     pub n: usize,
+    /// Mean error norm (m); NaN when `n = 0`.
     pub mean_m: f64,
+    /// Largest error norm (m); NaN when `n = 0`.
     pub max_m: f64,
+    /// Sample standard deviation of the error norms (m, `n − 1` in the denominator; 0
+    /// for one error); NaN when `n = 0`.
     pub std_m: f64,
+    /// Root mean square of the error norms (m); NaN when `n = 0`.
     pub rms_m: f64,
 }
 

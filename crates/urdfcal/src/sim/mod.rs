@@ -39,7 +39,9 @@ pub enum Scenario {
     /// Gaussian perturbations of every origin translation (σ metres), orientation error
     /// (σ radians) and the tool point (σ metres) of the chosen chain.
     Random {
+        /// σ of each component of every origin translation and of the tool point (m).
         sigma_pos_m: f64,
+        /// σ of each component of every orientation error `dφ` (rad).
         sigma_rot_rad: f64,
     },
 }
@@ -129,8 +131,9 @@ pub struct SimOptions {
     pub tracker_noise_m: f64,
     /// Extra noise σ on sweep points standing for joint compliance (default 0).
     pub flex_noise_m: f64,
-    /// Sweep points per joint (default 60) and step (default 1°).
+    /// Sweep points per joint (default 60).
     pub sweep_points: usize,
+    /// Joint angle step between consecutive sweep points, radians (default 1°).
     pub sweep_step_rad: f64,
     /// Reflector distance from the swept joint's axis, metres (default 0.1).
     pub reflector_radius_m: f64,
@@ -161,6 +164,7 @@ pub struct SimRobot {
     pub nominal: Urdf,
     /// The true robot written as a URDF (the nominal file with corrected origins).
     pub actual_text: String,
+    /// The calibrated chain, extracted from the nominal URDF.
     pub chain: Chain,
     /// Full parameter vector of the nominal model (with the nominal tool point).
     pub nominal_params: Params,
@@ -171,9 +175,14 @@ pub struct SimRobot {
 /// A complete simulated data set.
 #[derive(Debug, Clone)]
 pub struct Simulation {
+    /// The nominal model and the truth the measurements come from.
     pub robot: SimRobot,
+    /// Identification poses: the tool point measured with noise σ =
+    /// [`SimOptions::noise_m`].
     pub identify: PoseSet,
+    /// Validation poses, drawn independently of the identification poses.
     pub validate: PoseSet,
+    /// Sweeps of the revolute joints for the screw-axis method.
     pub sweeps: SweepSet,
 }
 
@@ -181,10 +190,14 @@ pub struct Simulation {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SimError {
+    /// Patching origins into the URDF text, or parsing the result, failed.
     #[error(transparent)]
     Urdf(#[from] UrdfError),
+    /// The chain cannot be extracted from the URDF.
     #[error(transparent)]
     Chain(#[from] crate::model::ChainError),
+    /// The URDF or the options do not fit the simulation (a missing joint, a fixed joint
+    /// that differs from the nominal model, a joint range shorter than the sweep).
     #[error("{0}")]
     Invalid(String),
 }

@@ -68,6 +68,8 @@ pub const TABLE1_AXES: [[f64; 3]; 7] = [
     [0.701, 0.713, -0.021],
 ];
 
-/// The paper's Table 4 (simulation, mm): mean, max, std before and after.
+/// The paper's Table 4 (simulation, mm): mean, max, std of the position error before
+/// calibration.
 pub const TABLE4_BEFORE_MM: [f64; 3] = [11.8318, 23.2101, 4.3979];
+/// The paper's Table 4 (simulation, mm): mean, max, std after calibration.
 pub const TABLE4_AFTER_MM: [f64; 3] = [2.4912, 4.9249, 1.0486];

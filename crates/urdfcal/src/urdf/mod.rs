@@ -10,7 +10,7 @@
 //! it (prismatic), or the identity (fixed). Defaults: `xyz = rpy = 0`, `axis = (1, 0, 0)`.
 //!
 //! [`Urdf::parse`] keeps the original text and the byte range of every joint's `origin`
-//! attributes, so that [`write`] can change exactly those bytes and nothing else.
+//! attributes, so that [`mod@write`] can change exactly those bytes and nothing else.
 
 mod parse;
 pub mod rpy;
@@ -30,14 +30,18 @@ pub struct Urdf {
     pub file_name: String,
     /// The original text, byte for byte.
     pub source: String,
+    /// Links in file order.
     pub links: Vec<Link>,
+    /// Joints in file order.
     pub joints: Vec<Joint>,
 }
 
 /// A `<link>`. Only what kinematics and gravity need is kept.
 #[derive(Debug, Clone)]
 pub struct Link {
+    /// The `name` attribute (unique in the file).
     pub name: String,
+    /// Mass properties, if the link has an `<inertial>`.
     pub inertial: Option<Inertial>,
     /// Position of the element in the source.
     pub loc: Loc,
@@ -46,6 +50,7 @@ pub struct Link {
 /// A link's `<inertial>`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Inertial {
+    /// Pose of the centre-of-mass (inertia) frame in the link frame (default identity).
     pub origin: Origin,
     /// kg
     pub mass: f64,
@@ -53,13 +58,20 @@ pub struct Inertial {
     pub inertia: [f64; 6],
 }
 
+/// Type of a joint: its `type` attribute.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointKind {
+    /// Rotation about the axis, within `<limit>` bounds (radians).
     Revolute,
+    /// Rotation about the axis without bounds.
     Continuous,
+    /// Translation along the axis (metres), within `<limit>` bounds.
     Prismatic,
+    /// No motion: the child link is rigidly attached.
     Fixed,
+    /// Six degrees of freedom; not supported in a calibrated chain.
     Floating,
+    /// Motion in the plane normal to the axis; not supported in a calibrated chain.
     Planar,
 }
 
@@ -87,14 +99,21 @@ impl JointKind {
 /// A `<joint>`.
 #[derive(Debug, Clone)]
 pub struct Joint {
+    /// The `name` attribute (unique in the file).
     pub name: String,
+    /// The `type` attribute.
     pub kind: JointKind,
+    /// Name of the parent link.
     pub parent: String,
+    /// Name of the child link; its frame is the joint frame moved by the joint position.
     pub child: String,
+    /// Pose of the joint frame (at `q = 0`) in the parent link frame.
     pub origin: Origin,
     /// Normalised joint axis in the joint frame (default `(1, 0, 0)`).
     pub axis: Unit<Vector3<f64>>,
+    /// The `<limit>` element, if any (see [`Joint::bounds`]).
     pub limit: Option<Limit>,
+    /// The `<mimic>` element, if any.
     pub mimic: Option<Mimic>,
     /// Position of the `<joint>` element in the source.
     pub loc: Loc,
@@ -119,24 +138,33 @@ impl Joint {
 /// written but mean nothing: use [`Joint::bounds`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limit {
+    /// Lower position bound (rad, or m for prismatic joints).
     pub lower: f64,
+    /// Upper position bound (rad, or m for prismatic joints).
     pub upper: f64,
+    /// Maximum effort (N·m, or N for prismatic joints).
     pub effort: f64,
+    /// Maximum speed (rad/s, or m/s for prismatic joints).
     pub velocity: f64,
 }
 
 /// A `<mimic>`: `q = multiplier · q_joint + offset`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mimic {
+    /// Name of the joint this one follows.
     pub joint: String,
+    /// Gain on the followed joint's position (default 1).
     pub multiplier: f64,
+    /// Added position (rad, or m; default 0).
     pub offset: f64,
 }
 
 /// An `<origin>`: translation (metres) and fixed-axis roll, pitch, yaw (radians).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Origin {
+    /// Translation in the parent frame (m): the `xyz` attribute.
     pub xyz: Vector3<f64>,
+    /// Fixed-axis roll, pitch, yaw (rad): the `rpy` attribute.
     pub rpy: Vector3<f64>,
 }
 
@@ -154,8 +182,11 @@ impl Origin {
 /// Line and column (1-based) and byte range of an element in the source.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Loc {
+    /// Line (1-based) of the element's start.
     pub line: u32,
+    /// Column (1-based, in characters) of the element's start.
     pub col: u32,
+    /// Byte range of the whole element in [`Urdf::source`].
     pub bytes: Range<usize>,
 }
 
@@ -197,10 +228,12 @@ impl Urdf {
             .expect("embedded Baxter URDF parses")
     }
 
+    /// The link named `name`, if any.
     pub fn link(&self, name: &str) -> Option<&Link> {
         self.links.iter().find(|l| l.name == name)
     }
 
+    /// The joint named `name`, if any.
     pub fn joint(&self, name: &str) -> Option<&Joint> {
         self.joints.iter().find(|j| j.name == name)
     }
@@ -276,22 +309,38 @@ impl Urdf {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum UrdfError {
+    /// The file cannot be read.
     #[error("{file}: {message}")]
-    Io { file: String, message: String },
+    Io {
+        /// The path that was read.
+        file: String,
+        /// The operating system's error.
+        message: String,
+    },
+    /// The text is not well-formed XML (position of the first error).
     #[error("{file}:{line}:{col}: {message}")]
     Xml {
+        /// Name of the file (see [`Urdf::file_name`]).
         file: String,
+        /// Line (1-based) of the error.
         line: u32,
+        /// Column (1-based) of the error.
         col: u32,
+        /// What the XML parser reports.
         message: String,
     },
     /// Anything wrong with an element: `element` is e.g. `joint 'left_s0'`.
     #[error("{file}:{line}:{col}: {element}: {message}")]
     Invalid {
+        /// Name of the file (see [`Urdf::file_name`]).
         file: String,
+        /// Line (1-based) of the offending element or attribute.
         line: u32,
+        /// Column (1-based, in characters) of the offending element or attribute.
         col: u32,
+        /// Which element, e.g. `joint 'left_s0'` or `link 'torso'`.
         element: String,
+        /// What is wrong and, where useful, what was expected.
         message: String,
     },
     /// An origin edit or correction names a joint the URDF does not have.
@@ -300,7 +349,9 @@ pub enum UrdfError {
         suggestion.as_ref().map(|s| format!(" (did you mean '{s}'?)")).unwrap_or_default()
     )]
     UnknownJoint {
+        /// Name of the URDF file (see [`Urdf::file_name`]).
         file: String,
+        /// The joint name that was asked for.
         joint: String,
         /// The most similar joint name, if one is close.
         suggestion: Option<String>,

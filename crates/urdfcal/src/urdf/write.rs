@@ -44,7 +44,9 @@ pub const KEEP_TOLERANCE: f64 = 5e-10;
 /// A new absolute origin for one joint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OriginEdit {
+    /// URDF name of the joint.
     pub joint: String,
+    /// The new origin: pose of the joint frame in its parent link frame (m, rad).
     pub origin: Origin,
 }
 
@@ -345,6 +347,7 @@ fn apply(urdf: &Urdf, mut splices: Vec<Splice>) -> Result<String, UrdfError> {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Corrections {
+    /// New origin per joint name; a file without `origins` corrects nothing.
     #[serde(default)]
     pub origins: BTreeMap<String, OriginCorrection>,
 }
@@ -353,8 +356,10 @@ pub struct Corrections {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OriginCorrection {
+    /// Translation of the joint frame in its parent link frame (m); `None` keeps it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub xyz: Option<[f64; 3]>,
+    /// Fixed-axis roll, pitch, yaw of the joint frame (rad); `None` keeps them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rpy: Option<[f64; 3]>,
 }
