@@ -12,13 +12,8 @@
 //! columns are badly scaled to high relative accuracy (Demmel & Veselić 1992). Use it on
 //! `n x n` factors (after a QR) or small matrices.
 //!
-//! ```
-//! use nalgebra::DMatrix;
-//! // The all-ones 3 x 5 matrix is 1·1ᵀ: one singular value √15, the others zero.
-//! let s = urdfcal::linalg::svd(&DMatrix::from_element(3, 5, 1.0));
-//! assert!((s.singular_values[0] - 15f64.sqrt()).abs() < 1e-14);
-//! assert!(s.singular_values[1].abs() < 1e-14);
-//! ```
+//! A private helper: the public way in is
+//! [`crate::params::identifiability::singular_values`].
 
 use nalgebra::{DMatrix, DVector};
 
@@ -138,6 +133,15 @@ fn rotate(a: &mut DMatrix<f64>, p: usize, q: usize, c: f64, s: f64) {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn rank_one_ones() {
+        use nalgebra::DMatrix;
+        // The all-ones 3 x 5 matrix is 1·1ᵀ: one singular value √15, the others zero.
+        let s = super::svd(&DMatrix::from_element(3, 5, 1.0));
+        assert!((s.singular_values[0] - 15f64.sqrt()).abs() < 1e-14);
+        assert!(s.singular_values[1].abs() < 1e-14);
+    }
+
     use super::*;
 
     fn check(a: &DMatrix<f64>) {

@@ -388,8 +388,6 @@ fn no_path(urdf: &Urdf, base: &str, tip: &str) -> ChainError {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     #[test]
     fn close_names_suggest_the_nearest() {
         let names = ["left_hand_link", "right_hand_link", "left_hand", "base"];

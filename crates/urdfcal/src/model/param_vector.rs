@@ -177,3 +177,11 @@ impl DerefMut for Params {
         &mut self.values
     }
 }
+
+impl std::ops::Sub for &Params {
+    type Output = DVector<f64>;
+    /// The difference of the values (same layout expected).
+    fn sub(self, other: &Params) -> DVector<f64> {
+        &self.values - &other.values
+    }
+}

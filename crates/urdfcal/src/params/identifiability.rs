@@ -54,6 +54,12 @@ use crate::linalg::svd;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
+/// Singular values of `j`, descending, by the library's SVD (nalgebra 0.34's own SVD
+/// can be wrong for some matrices; this one is checked against a second method).
+pub fn singular_values(j: &DMatrix<f64>) -> DVector<f64> {
+    svd(j).singular_values
+}
+
 /// Options of [`analyse`]. Each field's default is stated in its doc.
 #[derive(Debug, Clone, Serialize)]
 pub struct IdentOptions {
@@ -280,7 +286,7 @@ fn check_options(o: &IdentOptions) -> Result<(), IdentError> {
 }
 
 /// Singular values (descending) of the columns `cols` of `b`.
-fn singular_values(b: &DMatrix<f64>, cols: &[usize]) -> Vec<f64> {
+fn singular_values_of(b: &DMatrix<f64>, cols: &[usize]) -> Vec<f64> {
     if cols.is_empty() {
         return Vec::new();
     }
@@ -292,7 +298,7 @@ fn singular_values(b: &DMatrix<f64>, cols: &[usize]) -> Vec<f64> {
 }
 
 fn rank_of(b: &DMatrix<f64>, cols: &[usize], threshold: f64) -> usize {
-    singular_values(b, cols)
+    singular_values_of(b, cols)
         .iter()
         .filter(|s| **s > threshold)
         .count()

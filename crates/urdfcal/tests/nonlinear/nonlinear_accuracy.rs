@@ -9,7 +9,8 @@
 //! measurements (noise floor 1.596 mm). The position-only methods cannot absorb the
 //! orientation errors and stay far above (SPEC §6: ≈ 13 mm).
 use urdfcal::calibrate::{CalibrateOptions, KfConfig, KfPreset, Method};
-use urdfcal::sim::study::{median_band, run_trials, MethodSpec};
+use urdfcal::calibrate::compare::MethodSpec;
+use urdfcal::calibrate::study::{median_band, run_trials};
 use urdfcal::sim::{paper_robot, SimOptions};
 use urdfcal::urdf::Urdf;
 

@@ -1,23 +1,19 @@
 //! Base frame registration: poses measured in a tracker frame 0.5 m and 0.3 rad away
 //! from the robot's base are calibrated when the `base` group is selected.
 use crate::nonlinear_common::*;
-use nalgebra::{DVector, Isometry3, Vector3};
-use urdfcal::model::Chain;
+use nalgebra::{Isometry3, Vector3};
+use urdfcal::model::{Chain, Params};
 use urdfcal::params::{Group, Registry};
-use urdfcal::report::calibration::CalibrationReport;
+use urdfcal::calibrate::report::CalibrationReport;
 use urdfcal::report::PoseErrors;
 use urdfcal::urdf::Urdf;
 
-fn tracker_truth(chain: &Chain) -> (DVector<f64>, DVector<f64>) {
+fn tracker_truth(chain: &Chain) -> (Params, Params) {
     let nominal = chain.nominal_params(v3(0.03, 0.04, 0.1));
     let mut truth = nominal.clone();
-    let lay = chain.layout();
     let b = Vector3::new(0.5, -0.2, 0.3);
     let r = Vector3::new(0.1, -0.2, 0.2).normalize() * 0.3;
-    for k in 0..3 {
-        truth[lay.base_xyz() + k] = b[k];
-        truth[lay.base_rot() + k] = r[k];
-    }
+    truth.set_base(&b, &r);
     (nominal, truth)
 }
 

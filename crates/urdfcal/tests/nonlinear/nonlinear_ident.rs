@@ -2,8 +2,8 @@
 //! in which order, and why.
 #![allow(clippy::result_large_err)] // CalibError is the library's error type.
 use crate::nonlinear_common::*;
-use urdfcal::calibrate::nonlinear::identifiability;
-use urdfcal::calibrate::nonlinear::select::{fix_order, fix_priority};
+use urdfcal::calibrate::identifiability;
+use urdfcal::params::{fix_order, fix_priority, SelectError};
 use urdfcal::calibrate::{CalibError, Selection};
 use urdfcal::model::Chain;
 use urdfcal::params::identifiability::FixReason;
@@ -144,7 +144,7 @@ fn too_few_poses_is_an_error_that_names_the_rank() {
     ];
     let err = analysis(&chain, v3(0.03, 0.04, 0.1), &groups, 5).unwrap_err();
     match &err {
-        CalibError::InsufficientPoses {
+        CalibError::Select(SelectError::InsufficientPoses {
             poses,
             rows,
             rank,
@@ -152,7 +152,7 @@ fn too_few_poses_is_an_error_that_names_the_rank() {
             candidates,
             need,
             ..
-        } => {
+        }) => {
             assert_eq!((*poses, *rows, *candidates), (5, 15, 52));
             assert!(*rank <= 15, "{rank}");
             assert_eq!(*structural_rank, 31);
@@ -176,12 +176,12 @@ fn too_few_poses_is_an_error_that_names_the_rank() {
     let mut o = lm_options(&groups, false);
     assert!(matches!(
         urdfcal::calibrate::calibrate(&chain, &s.robot.nominal_params, Some(&s.identify), None, &o),
-        Err(CalibError::InsufficientPoses { .. })
+        Err(CalibError::Select(SelectError::InsufficientPoses { .. }))
     ));
     o.method = urdfcal::calibrate::Method::Ekf;
     assert!(matches!(
         urdfcal::calibrate::calibrate(&chain, &s.robot.nominal_params, Some(&s.identify), None, &o),
-        Err(CalibError::InsufficientPoses { .. })
+        Err(CalibError::Select(SelectError::InsufficientPoses { .. }))
     ));
 }
 

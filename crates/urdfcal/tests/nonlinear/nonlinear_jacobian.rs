@@ -4,8 +4,8 @@
 //! base rotation included).
 use crate::nonlinear_common::*;
 use nalgebra::{DMatrix, DVector, DVectorViewMut, Matrix3, Unit, Vector3};
-use urdfcal::calibrate::nonlinear::axis_prior::{AxisGeometry, AxisPrior};
-use urdfcal::calibrate::nonlinear::problem::Problem;
+use urdfcal::model::AxisGeometry;
+use urdfcal::problem::{AxisPrior, AxisPriors, Measurements, PointMeasurements, Problem};
 use urdfcal::estimate::lm::LeastSquaresProblem;
 use urdfcal::model::Chain;
 use urdfcal::urdf::Urdf;
@@ -32,7 +32,10 @@ fn check(urdf: &Urdf, base: &str, tip: &str, seed: u64) -> f64 {
         })
         .collect();
     let sigma = vec![1e-3; s.identify.len()];
-    let problem = Problem::new(&chain, &params, all.clone(), &s.identify, sigma, &priors).unwrap();
+    let points = PointMeasurements::new(&s.identify, sigma);
+    let prior_rows = AxisPriors::new(&chain, &priors);
+    let kinds: Vec<&dyn Measurements> = vec![&points, &prior_rows];
+    let problem = Problem::new(&chain, &params, all.clone(), kinds).unwrap();
     let x = DVector::from_iterator(all.len(), all.iter().map(|&i| params[i]));
     let n = x.len();
     let mut worst: f64 = 0.0;

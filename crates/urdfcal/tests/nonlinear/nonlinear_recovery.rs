@@ -10,7 +10,7 @@
 //! between two arm joints), and the w2 tilt into w2's origin and the tool point.
 use crate::nonlinear_common::*;
 use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
-use urdfcal::calibrate::nonlinear::identifiability;
+use urdfcal::calibrate::identifiability;
 use urdfcal::model::{so3, Chain};
 use urdfcal::params::scheme::paper_scheme;
 use urdfcal::params::{Group, Registry};

@@ -75,7 +75,10 @@ fn not_converging_is_a_result() {
         lm.termination,
         urdfcal::estimate::lm::Termination::MaxIterations
     );
-    assert_eq!(lm.iterations, 1);
+    // Every leg (the first fit, and the refit when the check fixed something) stops
+    // after its one iteration; the summary counts them all.
+    assert!(lm.legs.iter().all(|l| l.iterations == 1), "{:?}", lm.legs);
+    assert_eq!(lm.iterations, lm.legs.len());
     // The last iterate is returned, with its covariance.
     assert!(cal.covariance.is_some());
     assert!(lm.cost < lm.initial_cost);

@@ -1,7 +1,7 @@
 //! Both kinds of data in one estimate: the sweeps' measured axis directions enter LM
 //! as prior rows (2 per joint, weighted by the plane fits' covariances).
 use crate::nonlinear_common::*;
-use urdfcal::calibrate::nonlinear::axis_prior::AxisGeometry;
+use urdfcal::model::AxisGeometry;
 use urdfcal::params::{Group, Registry};
 use urdfcal::report::PoseErrors;
 use urdfcal::sim::paper_robot;

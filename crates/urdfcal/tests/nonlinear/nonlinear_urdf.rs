@@ -3,8 +3,7 @@
 //! along it), so the patched file, re-parsed, with zero offsets has the forward
 //! kinematics of the estimate.
 use crate::nonlinear_common::*;
-use nalgebra::DVector;
-use urdfcal::calibrate::nonlinear::identifiability;
+use urdfcal::calibrate::identifiability;
 use urdfcal::model::Chain;
 use urdfcal::params::Group;
 use urdfcal::urdf::write::{patch, OriginEdit};
@@ -52,7 +51,7 @@ fn round_trip(
     let written = Urdf::parse(&text, "calibrated.urdf").unwrap();
     let rebuilt = Chain::new(&written, base, tip).unwrap();
     let t = lay.tool();
-    let mut p: DVector<f64> =
+    let mut p =
         rebuilt.nominal_params(v3(cal.params[t], cal.params[t + 1], cal.params[t + 2]));
     for j in 0..chain.dof() {
         assert_eq!(p[lay.offset(j)], 0.0);

@@ -5,7 +5,7 @@ use nalgebra::{DVector, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use urdfcal::calibrate::{calibrate, CalibrateOptions, Calibration, Method};
-use urdfcal::model::Chain;
+use urdfcal::model::{Chain, Params};
 use urdfcal::params::{Group, Registry, Unit};
 use urdfcal::sim::{simulate, SimOptions, SimRobot, Simulation};
 use urdfcal::urdf::Urdf;
@@ -19,8 +19,8 @@ pub fn test_robot() -> Urdf {
 pub fn robot_with_truth(
     urdf: &Urdf,
     chain: Chain,
-    nominal: DVector<f64>,
-    truth: DVector<f64>,
+    nominal: Params,
+    truth: Params,
 ) -> SimRobot {
     SimRobot {
         nominal: urdf.clone(),
@@ -113,12 +113,12 @@ pub fn fk_difference(
 /// `nominal` with uniform perturbations of ± `dt` m / ± `dr` rad on the slots `which`.
 pub fn perturbed(
     chain: &Chain,
-    nominal: &DVector<f64>,
+    nominal: &Params,
     which: &[usize],
     dt: f64,
     dr: f64,
     seed: u64,
-) -> DVector<f64> {
+) -> Params {
     let reg = Registry::new(chain);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut p = nominal.clone();

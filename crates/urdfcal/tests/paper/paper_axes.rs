@@ -16,14 +16,26 @@ use nalgebra::{DVector, Isometry3, Point3, Rotation3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use urdfcal::axis::{AxisFitOptions, AxisWarning, PlaneMethod};
-use urdfcal::calibrate::{calibrate, measure_axes, CalibrateOptions, Method};
+use urdfcal::axis::{JointAxis, SweepError, SweepFit};
+use urdfcal::calibrate::{calibrate, CalibrateOptions, Method};
+use urdfcal::model::Params;
 use urdfcal::data::{Sweep, SweepSet};
 use urdfcal::model::{Chain, Kinematics};
-use urdfcal::report::calibration::changed_origins;
+use urdfcal::model::patch::origin_edits;
 use urdfcal::sim::{paper_robot, simulate, SimOptions, SimRobot};
 use urdfcal::urdf::rpy::rotation_from_rpy;
 use urdfcal::urdf::write::{patch, OriginEdit};
 use urdfcal::urdf::Urdf;
+
+/// The sweeps' fits, the axes and the unswept joints of [`urdfcal::axis::measure_axes`].
+fn measure(
+    chain: &Chain,
+    params: &mut Params,
+    sweeps: &SweepSet,
+    opts: &AxisFitOptions,
+) -> Result<(Vec<SweepFit>, Vec<JointAxis>, Vec<String>), SweepError> {
+    urdfcal::axis::measure_axes(chain, params, sweeps, opts).map(|(m, a)| (m.fits, a, m.unswept))
+}
 
 fn noise_free() -> SimOptions {
     SimOptions {
@@ -191,7 +203,7 @@ fn table1_axes_recovered_exactly_and_model_equivalent() {
     let truth = chain.kinematics(sim.robot.true_params.as_slice());
     let mut params = sim.robot.nominal_params.clone();
     let (fits, axes, unswept) =
-        measure_axes(chain, &mut params, &sim.sweeps, &AxisFitOptions::default()).unwrap();
+        measure(chain, &mut params, &sim.sweeps, &AxisFitOptions::default()).unwrap();
     assert_eq!(fits.len(), 7);
     assert!(unswept.is_empty());
     for (ax, s) in axes.iter().zip(&sim.sweeps.sweeps) {
@@ -232,7 +244,7 @@ fn tilted_truth_orientations_recovered_exactly() {
     let sim = simulate(robot, &noise_free()).unwrap();
     let chain = &sim.robot.chain;
     let mut params = sim.robot.nominal_params.clone();
-    measure_axes(chain, &mut params, &sim.sweeps, &AxisFitOptions::default()).unwrap();
+    measure(chain, &mut params, &sim.sweeps, &AxisFitOptions::default()).unwrap();
     let truth_origins = chain.origins(sim.robot.true_params.as_slice());
     let actual = Urdf::parse(&sim.robot.actual_text, "actual.urdf").unwrap();
     let nominal = chain.origins(sim.robot.nominal_params.as_slice());
@@ -289,7 +301,7 @@ fn other_joints_away_from_zero_during_the_sweeps() {
         }
         let mut params = robot.nominal_params.clone();
         let (_, axes, _) =
-            measure_axes(&chain, &mut params, &set, &AxisFitOptions::default()).unwrap();
+            measure(&chain, &mut params, &set, &AxisFitOptions::default()).unwrap();
         for (ax, s) in axes.iter().zip(&set.sweeps) {
             let j = chain.joint_index(&ax.joint).unwrap();
             let want = world_axis(&chain, &truth, s.joints(0, 7), j);
@@ -334,7 +346,7 @@ fn the_walk_uses_the_recorded_joint_vector() {
     let mut params = robot.nominal_params.clone();
     // Either the walk refuses (an axis ends up more than 90° from the model's) or the
     // rotations are wrong.
-    if measure_axes(&chain, &mut params, &set, &AxisFitOptions::default()).is_ok() {
+    if measure(&chain, &mut params, &set, &AxisFitOptions::default()).is_ok() {
         let worst = chain
             .origins(params.as_slice())
             .iter()
@@ -366,7 +378,7 @@ fn written_rpy_round_trips() {
         &opts,
     )
     .unwrap();
-    let edits = changed_origins(chain, &cal);
+    let edits = origin_edits(chain, &cal.nominal, &cal.params);
     assert_eq!(edits.len(), 7);
     let text = patch(&sim.robot.nominal, &edits).unwrap();
     let reparsed = Urdf::parse(&text, "calibrated.urdf").unwrap();
@@ -409,8 +421,8 @@ fn regression_planes_warn_when_vertical() {
         ..AxisFitOptions::default()
     };
     let mut params = sim.robot.nominal_params.clone();
-    let (fits, _, _) = measure_axes(&sim.robot.chain, &mut params, sweeps, &reg).unwrap();
-    let vertical = |f: &urdfcal::calibrate::SweepFit| {
+    let (fits, _, _) = measure(&sim.robot.chain, &mut params, sweeps, &reg).unwrap();
+    let vertical = |f: &SweepFit| {
         f.fit
             .warnings
             .iter()
@@ -428,7 +440,7 @@ fn regression_planes_warn_when_vertical() {
     );
     // Total least squares: no such warning.
     let mut params = sim.robot.nominal_params.clone();
-    let (fits, _, _) = measure_axes(
+    let (fits, _, _) = measure(
         &sim.robot.chain,
         &mut params,
         sweeps,
@@ -440,6 +452,6 @@ fn regression_planes_warn_when_vertical() {
     // joint), not silently fitted.
     let exact = simulate(paper_robot(&Urdf::baxter(), false).unwrap(), &noise_free()).unwrap();
     let mut params = exact.robot.nominal_params.clone();
-    let e = measure_axes(&exact.robot.chain, &mut params, &exact.sweeps, &reg).unwrap_err();
+    let e = measure(&exact.robot.chain, &mut params, &exact.sweeps, &reg).unwrap_err();
     assert!(e.to_string().contains("left_s1"), "{e}");
 }

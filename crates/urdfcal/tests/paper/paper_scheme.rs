@@ -7,7 +7,7 @@
 //!   the next joint's origin (or the tool point), leaves the tool position unchanged;
 //!   the 17-column position Jacobian over 150 random poses has rank 17, and adding any
 //!   fixed coordinate makes it rank-deficient (singular values from
-//!   `urdfcal::linalg::svd`, not nalgebra's).
+//!   `urdfcal::params::identifiability::singular_values`, not nalgebra's).
 
 use nalgebra::{DMatrix, DVector, Matrix3xX, Vector3};
 use rand::{RngExt, SeedableRng};
@@ -66,7 +66,7 @@ fn stacked_jacobian(
 
 /// Singular values relative to the largest, descending.
 fn relative_singular_values(h: &DMatrix<f64>) -> Vec<f64> {
-    let s = urdfcal::linalg::svd(h).singular_values;
+    let s = urdfcal::params::identifiability::singular_values(h);
     s.iter().map(|v| v / s[0]).collect()
 }
 

@@ -18,7 +18,8 @@
 
 use urdfcal::calibrate::{CalibrateOptions, KfConfig, KfPreset, Method};
 use urdfcal::report::noise_floor_mean;
-use urdfcal::sim::study::{median_band, run_trials, MethodSpec, Trial};
+use urdfcal::calibrate::compare::MethodSpec;
+use urdfcal::calibrate::study::{median_band, run_trials, Trial};
 use urdfcal::sim::{paper_robot, SimOptions};
 use urdfcal::urdf::Urdf;
 
