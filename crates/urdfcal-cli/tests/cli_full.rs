@@ -6,7 +6,7 @@
 //! to keep a debug build fast). References: the simulated truth (`x_true` columns,
 //! `truth.json`, `actual.urdf`), the URDF text (joint axes and origins read by string
 //! search), transforms applied here with nalgebra, the method list of
-//! `urdfcal::sim::study::all_methods`, and the commands' agreement with each other.
+//! `urdfcal::calibrate::compare::all_methods`, and the commands' agreement with each other.
 
 #[path = "cli_core/helpers.rs"]
 #[allow(dead_code)]

@@ -8,7 +8,7 @@
 //! * `identifiability`: the analysis alone (45 candidates, 150 poses);
 //! * `ekf`: the statistical EKF over the same 31 parameters, 150 poses;
 //! * `paper trial`: simulate the paper's study (150 + 150 poses, sweeps) and run every
-//!   method of `sim::study::paper_methods`;
+//!   method of `calibrate::compare::paper_methods`;
 //! * `kinematics build`: what the per-thread kinematics cache of the LM problem saves
 //!   per pose (compare with a pose Jacobian in `benches/kinematics.rs`).
 //!
@@ -19,13 +19,13 @@ use nalgebra::{DVector, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
-use urdfcal::calibrate::nonlinear::identifiability;
-use urdfcal::calibrate::nonlinear::problem::Problem;
-use urdfcal::calibrate::{calibrate, CalibrateOptions, Method};
+use urdfcal::calibrate::compare::paper_methods;
+use urdfcal::calibrate::study::run_trial;
+use urdfcal::calibrate::{calibrate, identifiability, CalibrateOptions, Method};
 use urdfcal::estimate::lm::{solve, LmOptions};
-use urdfcal::model::Chain;
+use urdfcal::model::{Chain, Params};
 use urdfcal::params::{Registry, Unit};
-use urdfcal::sim::study::{paper_methods, run_trial};
+use urdfcal::problem::{Measurements, PointMeasurements, Problem};
 use urdfcal::sim::{paper_robot, simulate, SimOptions, SimRobot, Simulation};
 use urdfcal::urdf::Urdf;
 
@@ -43,7 +43,7 @@ fn baxter(n: usize) -> (Simulation, Vec<usize>) {
     let urdf = Urdf::baxter();
     let chain = Chain::baxter_left_arm();
     let nominal = chain.nominal_params(Vector3::new(0.03, 0.04, 0.1));
-    let robot = |truth: DVector<f64>| SimRobot {
+    let robot = |truth: Params| SimRobot {
         nominal: urdf.clone(),
         actual_text: String::new(),
         chain: chain.clone(),
@@ -97,16 +97,9 @@ fn bench_lm(c: &mut Criterion) {
     for n in [150, 100_000] {
         let (sim, kept) = baxter(n);
         let chain = &sim.robot.chain;
-        let sigma = vec![1e-3; n];
-        let problem = Problem::new(
-            chain,
-            &sim.robot.nominal_params,
-            kept.clone(),
-            &sim.identify,
-            sigma,
-            &[],
-        )
-        .unwrap();
+        let points = PointMeasurements::new(&sim.identify, vec![1e-3; n]);
+        let kinds: Vec<&dyn Measurements> = vec![&points];
+        let problem = Problem::new(chain, &sim.robot.nominal_params, kept.clone(), kinds).unwrap();
         let x0 = DVector::from_iterator(
             kept.len(),
             kept.iter().map(|&i| sim.robot.nominal_params[i]),

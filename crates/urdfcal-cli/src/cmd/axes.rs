@@ -5,8 +5,8 @@ use crate::common::{choices, note_ignored, CliError, CliResult, RobotArgs};
 use crate::table::Table;
 use serde_json::json;
 use std::path::PathBuf;
-use urdfcal::axis::{fit_axis, AxisFitOptions, PlaneMethod};
 use urdfcal::axis::measure_axes;
+use urdfcal::axis::{fit_axis, AxisFitOptions, PlaneMethod};
 use urdfcal::data::SweepSet;
 
 #[derive(clap::Args)]

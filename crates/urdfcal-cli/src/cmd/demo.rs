@@ -88,8 +88,7 @@ pub fn run(a: Args) -> CliResult {
             a.seed,
             a.trials,
             || bar.inc(1),
-        )
-        ?;
+        )?;
         bar.finish_and_clear();
         println!();
         print!(
@@ -237,7 +236,10 @@ fn write_method_files(
     for (m, o) in methods.iter().zip(&trial.methods) {
         let Ok((cal, _)) = &o.result else { continue };
         let name = slug(&m.name);
-        let text = patch(&s.robot.nominal, &origin_edits(chain, &cal.nominal, &cal.params))?;
+        let text = patch(
+            &s.robot.nominal,
+            &origin_edits(chain, &cal.nominal, &cal.params),
+        )?;
         w(&format!("{name}.urdf"), text.as_bytes())?;
         let kf = cal.method.uses_kf().then_some(m.opts.kf);
         let rep = CalibrationReport::new(

@@ -96,10 +96,17 @@ impl SimArgs {
             } => {
                 let urdf = robot.load_urdf()?;
                 let (base, tip) = robot.chain_ends(&urdf)?;
-                sim::random_robot(&urdf, &base, &tip, tool.point(), sigma_pos_m, sigma_rot_rad, self.seed)
+                sim::random_robot(
+                    &urdf,
+                    &base,
+                    &tip,
+                    tool.point(),
+                    sigma_pos_m,
+                    sigma_rot_rad,
+                    self.seed,
+                )
             }
-        }
-        ?;
+        }?;
         Ok(sim::simulate(r, &opts)?)
     }
 }

@@ -5,9 +5,9 @@ use crate::common::{CliError, CliResult, RobotArgs, ToolArgs};
 use crate::table::Table;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
-use urdfcal::report::noise_floor_mean;
 use urdfcal::calibrate::compare::all_methods;
 use urdfcal::calibrate::study::{median_band, run_trials, Trial};
+use urdfcal::report::noise_floor_mean;
 use urdfcal::sim::{self, Scenario, ScenarioKind};
 use urdfcal::urdf::Urdf;
 

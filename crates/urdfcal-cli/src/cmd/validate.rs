@@ -36,7 +36,11 @@ pub fn read_report(path: &Path) -> CliResult<CalibrationReport> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     serde_json::from_str(text).map_err(|e| {
         CliError::with_hint(
-            format!("{file}:{}:{}: not a calibrate report: {e}", e.line(), e.column()),
+            format!(
+                "{file}:{}:{}: not a calibrate report: {e}",
+                e.line(),
+                e.column()
+            ),
             "pass a report written by `urdfcal calibrate --report`",
         )
     })

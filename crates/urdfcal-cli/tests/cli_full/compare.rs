@@ -1,12 +1,12 @@
-//! `urdfcal compare`: every method of `urdfcal::sim::study::all_methods` on the same
+//! `urdfcal compare`: every method of `urdfcal::calibrate::compare::all_methods` on the same
 //! data, the noise floor and both bounds, as a table and as JSON.
 
 use crate::common::*;
 use crate::fixture::Sim;
 use crate::helpers::*;
 use serde_json::Value;
+use urdfcal::calibrate::compare::all_methods;
 use urdfcal::calibrate::Method;
-use urdfcal::sim::study::all_methods;
 
 /// The method names `compare` runs, with or without sweeps.
 fn method_names(with_sweeps: bool) -> Vec<String> {

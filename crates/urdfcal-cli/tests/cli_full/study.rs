@@ -4,7 +4,7 @@
 use crate::helpers::*;
 use predicates::str::contains;
 use serde_json::Value;
-use urdfcal::sim::study::all_methods;
+use urdfcal::calibrate::compare::all_methods;
 
 fn study(args: &[&str]) -> Value {
     let a = urdfcal()
@@ -65,7 +65,7 @@ fn median_truth(js: &Value, name: &str) -> f64 {
 fn study_lists_every_method_in_each_scenario() {
     let t3 = study(&[]);
     check_rows(&t3, "paper-table3");
-    assert_eq!(t3["scenario"], "PaperTable3");
+    assert_eq!(t3["scenario"], "paper-table3", "the flag's spelling");
     let t1 = study(&["--scenario", "paper-table1"]);
     check_rows(&t1, "paper-table1");
     // Table 1's orientations: the position-only methods are stuck, lm is not.

@@ -18,7 +18,8 @@ fn regression_planes_warn_for_vertical_planes() {
     ] {
         assert!(
             err.lines().any(|l| l.starts_with(&format!("warning: {j} "))
-                && l.contains("RegressionNearlyVertical")),
+                && l.contains("the plane is nearly vertical (|n_z| = ")
+                && !l.contains("RegressionNearlyVertical")),
             "{j}: {err}"
         );
     }
@@ -82,9 +83,25 @@ fn calibrate_reports_the_warnings_too() {
         let err = stderr_of(&a);
         let n = err
             .lines()
-            .filter(|l| l.starts_with("warning: ") && l.contains("RegressionNearlyVertical"))
+            .filter(|l| l.starts_with("warning: ") && l.contains("nearly vertical"))
             .count();
         assert_eq!(n, 6, "{err}");
+        if json {
+            // The report keeps the structured value: a kind and the numbers.
+            let v: serde_json::Value = serde_json::from_slice(&a.get_output().stdout).unwrap();
+            let vertical: Vec<&serde_json::Value> = v["sweeps"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .flat_map(|s| s["warnings"].as_array().unwrap())
+                .filter(|w| w["kind"] == "regression_nearly_vertical")
+                .collect();
+            assert_eq!(vertical.len(), 6, "{vertical:?}");
+            for w in vertical {
+                assert!(w["normal_z"].as_f64().unwrap().abs() < 0.1, "{w}");
+                assert!(w["condition"].as_f64().unwrap() > 1.0, "{w}");
+            }
+        }
     }
 }
 

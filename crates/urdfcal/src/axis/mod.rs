@@ -56,10 +56,13 @@ pub use combine::{
     CombinedAxis,
 };
 pub use error::AxisError;
-pub use sweeps::{fit_sweeps, measure_axes, orient_joints, JointAxis, JointMeasurement, SweepAxes, SweepError, SweepFit};
 pub use plane::{
     fit_plane, PlaneFit, PlaneMethod, RegressionInfo, COLLINEAR_TOLERANCE,
     REGRESSION_SINGULAR_CONDITION,
+};
+pub use sweeps::{
+    fit_sweeps, measure_axes, orient_joints, JointAxis, JointMeasurement, SweepAxes, SweepError,
+    SweepFit,
 };
 
 use nalgebra::{Matrix2, Matrix3, Matrix3x2, Point2, Point3, Unit, Vector3};

@@ -64,7 +64,10 @@ pub(super) fn pose_sigmas(
 }
 
 /// Candidate parameters of the selected groups.
-pub(super) fn candidates(registry: &Registry, opts: &NonlinearOptions) -> Result<Vec<usize>, CalibError> {
+pub(super) fn candidates(
+    registry: &Registry,
+    opts: &NonlinearOptions,
+) -> Result<Vec<usize>, CalibError> {
     let c = registry.groups(&opts.groups);
     if c.is_empty() {
         return Err(CalibError::Invalid(
@@ -152,7 +155,15 @@ pub(super) fn select_on_data(
         poses: n,
         priors: priors.n_blocks(),
     };
-    Ok(select(chain, registry, candidates, structural_rank, &j, &size, opts)?)
+    Ok(select(
+        chain,
+        registry,
+        candidates,
+        structural_rank,
+        &j,
+        &size,
+        opts,
+    )?)
 }
 
 fn median(v: &[f64]) -> f64 {

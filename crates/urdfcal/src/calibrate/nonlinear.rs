@@ -172,12 +172,11 @@ fn lm_fit(
         rank_tol: nl.rank_tol,
         ..LmOptions::default()
     };
-    let rep = lm::solve(&problem, &problem.select(start), &lm_opts).map_err(|e| {
-        CalibError::Lm {
+    let rep =
+        lm::solve(&problem, &problem.select(start), &lm_opts).map_err(|e| CalibError::Lm {
             file: data.poses().file.clone(),
             source: e,
-        }
-    })?;
+        })?;
     Ok((problem.full(rep.x.as_slice()), rep))
 }
 

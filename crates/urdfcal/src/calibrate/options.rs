@@ -60,7 +60,9 @@ impl Method {
             Method::Axis => "Orientations from the sweeps only",
             Method::Kf => "The Kalman filter on the identifiable positions and the tool point",
             Method::Lsq => "Least squares on the same linear model",
-            Method::Lm => "Levenberg–Marquardt over the --params groups (sweeps enter as axis priors)",
+            Method::Lm => {
+                "Levenberg–Marquardt over the --params groups (sweeps enter as axis priors)"
+            }
             Method::Ekf => "Extended Kalman filter over the --params groups",
         }
     }
@@ -96,7 +98,11 @@ pub enum KfPreset {
 
 impl KfPreset {
     /// Every preset.
-    pub const ALL: [KfPreset; 3] = [KfPreset::Statistical, KfPreset::Paper, KfPreset::PaperTable4];
+    pub const ALL: [KfPreset; 3] = [
+        KfPreset::Statistical,
+        KfPreset::Paper,
+        KfPreset::PaperTable4,
+    ];
 
     /// The command-line spelling.
     pub fn as_str(self) -> &'static str {
@@ -110,7 +116,9 @@ impl KfPreset {
     /// One line on the settings.
     pub fn description(self) -> &'static str {
         match self {
-            KfPreset::Statistical => "Q = 0, R = σ²I, P0 = 1 m²·I: equals least squares; P is the covariance",
+            KfPreset::Statistical => {
+                "Q = 0, R = σ²I, P0 = 1 m²·I: equals least squares; P is the covariance"
+            }
             KfPreset::Paper => "The paper's P0 = Q = 1e-4 I, R = 1e-2 I in SI units",
             KfPreset::PaperTable4 => {
                 "P0 = Q = 1e-4 m², R = 1e-2 mm²: the unit mix that reproduces the paper's Table 4"

@@ -296,7 +296,8 @@ impl CalibrationReport {
                 rotation_vector: cal.params.base_rotation_vector().into(),
             }),
             parameters,
-            origins: Corrections::from_edits(&origin_edits(chain, &cal.nominal, &cal.params)).origins,
+            origins: Corrections::from_edits(&origin_edits(chain, &cal.nominal, &cal.params))
+                .origins,
             sweeps,
             axes: cal.axes.clone(),
             unswept: cal.unswept.clone(),

@@ -78,8 +78,7 @@ impl Calibration {
     /// The estimated `world_from_base = Trans(b)·Exp(br)` (identity at nominal), when
     /// some base parameter was estimated.
     pub fn world_from_base(&self) -> Option<Isometry3<f64>> {
-        self.base_estimated()
-            .then(|| self.params.world_from_base())
+        self.base_estimated().then(|| self.params.world_from_base())
     }
 }
 

@@ -104,7 +104,10 @@ impl Chain {
                     file: file.clone(),
                     role,
                     link: link.to_string(),
-                    suggestions: crate::names::suggest(link, urdf.links.iter().map(|l| l.name.as_str())),
+                    suggestions: crate::names::suggest(
+                        link,
+                        urdf.links.iter().map(|l| l.name.as_str()),
+                    ),
                 });
             }
         }
@@ -256,11 +259,17 @@ impl Chain {
     /// # Panics
     /// If `j >= self.dof()`.
     pub fn child_link(&self, j: usize) -> usize {
-        assert!(j < self.dof(), "joint {j} of a chain of {} joints", self.dof());
+        assert!(
+            j < self.dof(),
+            "joint {j} of a chain of {} joints",
+            self.dof()
+        );
         self.links
             .iter()
             .position(|l| l.after_joint == Some(j))
-            .unwrap_or_else(|| unreachable!("Chain::new records the child link of every movable joint"))
+            .unwrap_or_else(|| {
+                unreachable!("Chain::new records the child link of every movable joint")
+            })
     }
 
     /// Index in [`Chain::links`] of the parent link of movable joint `j`: the link at
@@ -330,7 +339,6 @@ impl Chain {
             .collect()
     }
 }
-
 
 /// The error for a tip that cannot be reached from the base.
 fn no_path(urdf: &Urdf, base: &str, tip: &str) -> ChainError {

@@ -81,4 +81,3 @@ pub fn fix_order(chain: &Chain, candidates: &[usize]) -> Vec<usize> {
     }
     order
 }
-

@@ -27,7 +27,6 @@
 //! assert_eq!(reg.groups(&groups), vec![6, 13, 14, 15]);
 //! ```
 
-
 use std::fmt;
 use std::str::FromStr;
 
@@ -322,4 +321,4 @@ pub mod selection;
 
 pub use crate::model::Params;
 pub use fix::{fix_order, fix_priority};
-pub use selection::{Selection, SelectError};
+pub use selection::{SelectError, Selection};

@@ -109,7 +109,11 @@ impl Measurements for AxisPriors<'_> {
 
     fn check(&self, chain: &Chain) -> Result<(), String> {
         let dof = chain.dof();
-        match self.priors.iter().find(|p| p.joint >= dof || p.q.len() != dof) {
+        match self
+            .priors
+            .iter()
+            .find(|p| p.joint >= dof || p.q.len() != dof)
+        {
             Some(p) => Err(format!(
                 "an axis prior names joint {} with {} joint values; the chain has {dof} joints",
                 p.joint,

@@ -221,7 +221,7 @@ pub fn estimation_bound(
     if identify.is_empty() || kept.is_empty() {
         return None;
     }
-    let cov = Information::of_points(chain, params, kept, identify, sigma_m)
-        .covariance(BOUND_RANK_TOL);
+    let cov =
+        Information::of_points(chain, params, kept, identify, sigma_m).covariance(BOUND_RANK_TOL);
     Some(cov.bound(chain, params, kept, validate, sigma_m))
 }

@@ -21,6 +21,6 @@ mod errors;
 mod information;
 mod stats;
 
-pub use information::{estimation_bound, Bound, Covariance, Information, BOUND_RANK_TOL};
 pub use errors::{ErrorSummary, PoseErrors};
+pub use information::{estimation_bound, Bound, Covariance, Information, BOUND_RANK_TOL};
 pub use stats::{expected_norm, noise_floor_mean, ErrorStats};

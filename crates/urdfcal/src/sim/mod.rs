@@ -23,9 +23,9 @@ pub use sample::{joint_ranges, sample_poses, sample_sweeps, uniform_joints};
 
 use crate::data::{PoseSet, SweepSet};
 use crate::model::Chain;
+use crate::model::Params;
 use crate::urdf::write::{patch, OriginEdit};
 use crate::urdf::{Origin, Urdf, UrdfError};
-use crate::model::Params;
 use nalgebra::{Rotation3, Vector3};
 
 /// Which truth to simulate.
@@ -91,7 +91,9 @@ impl ScenarioKind {
             ScenarioKind::PaperTable3 => {
                 "The paper's Table 3 on Baxter's left arm (base -> left_wrist, tool point row 8)"
             }
-            ScenarioKind::PaperTable1 => "Table 3 plus the paper's Table 1 orientations in the truth",
+            ScenarioKind::PaperTable1 => {
+                "Table 3 plus the paper's Table 1 orientations in the truth"
+            }
             ScenarioKind::Random => {
                 "Random perturbations of the chosen chain (--sigma-pos-mm, --sigma-rot-mrad)"
             }

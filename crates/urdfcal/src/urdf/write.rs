@@ -335,7 +335,6 @@ fn apply(urdf: &Urdf, mut splices: Vec<Splice>) -> Result<String, UrdfError> {
     Ok(out)
 }
 
-
 /// The corrections file of `urdfcal apply --corrections C.json`, and the block a
 /// calibration report emits: absolute origins per joint, metres and radians.
 ///

@@ -8,9 +8,9 @@
 //! parameters LM kept, propagated to the validation poses) and at most 1.70 mm vs the
 //! measurements (noise floor 1.596 mm). The position-only methods cannot absorb the
 //! orientation errors and stay far above (SPEC §6: ≈ 13 mm).
-use urdfcal::calibrate::{CalibrateOptions, KfConfig, KfPreset, Method};
 use urdfcal::calibrate::compare::MethodSpec;
 use urdfcal::calibrate::study::{median_band, run_trials};
+use urdfcal::calibrate::{CalibrateOptions, KfConfig, KfPreset, Method};
 use urdfcal::sim::{paper_robot, SimOptions};
 use urdfcal::urdf::Urdf;
 

@@ -2,9 +2,9 @@
 //! from the robot's base are calibrated when the `base` group is selected.
 use crate::nonlinear_common::*;
 use nalgebra::{Isometry3, Vector3};
+use urdfcal::calibrate::report::CalibrationReport;
 use urdfcal::model::{Chain, Params};
 use urdfcal::params::{Group, Registry};
-use urdfcal::calibrate::report::CalibrationReport;
 use urdfcal::report::PoseErrors;
 use urdfcal::urdf::Urdf;
 

@@ -3,11 +3,11 @@
 #![allow(clippy::result_large_err)] // CalibError is the library's error type.
 use crate::nonlinear_common::*;
 use urdfcal::calibrate::identifiability;
-use urdfcal::params::{fix_order, fix_priority, SelectError};
 use urdfcal::calibrate::{CalibError, Selection};
 use urdfcal::model::Chain;
 use urdfcal::params::identifiability::FixReason;
 use urdfcal::params::scheme::paper_scheme;
+use urdfcal::params::{fix_order, fix_priority, SelectError};
 use urdfcal::params::{Group, Registry};
 use urdfcal::urdf::Urdf;
 

@@ -4,10 +4,10 @@
 //! base rotation included).
 use crate::nonlinear_common::*;
 use nalgebra::{DMatrix, DVector, DVectorViewMut, Matrix3, Unit, Vector3};
-use urdfcal::model::AxisGeometry;
-use urdfcal::problem::{AxisPrior, AxisPriors, Measurements, PointMeasurements, Problem};
 use urdfcal::estimate::lm::LeastSquaresProblem;
+use urdfcal::model::AxisGeometry;
 use urdfcal::model::Chain;
+use urdfcal::problem::{AxisPrior, AxisPriors, Measurements, PointMeasurements, Problem};
 use urdfcal::urdf::Urdf;
 
 fn check(urdf: &Urdf, base: &str, tip: &str, seed: u64) -> f64 {

@@ -51,8 +51,7 @@ fn round_trip(
     let written = Urdf::parse(&text, "calibrated.urdf").unwrap();
     let rebuilt = Chain::new(&written, base, tip).unwrap();
     let t = lay.tool();
-    let mut p =
-        rebuilt.nominal_params(v3(cal.params[t], cal.params[t + 1], cal.params[t + 2]));
+    let mut p = rebuilt.nominal_params(v3(cal.params[t], cal.params[t + 1], cal.params[t + 2]));
     for j in 0..chain.dof() {
         assert_eq!(p[lay.offset(j)], 0.0);
     }

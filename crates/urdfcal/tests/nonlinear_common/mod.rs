@@ -16,12 +16,7 @@ pub fn test_robot() -> Urdf {
 }
 
 /// A robot whose truth is `truth` (full vector) on `chain` of `urdf`.
-pub fn robot_with_truth(
-    urdf: &Urdf,
-    chain: Chain,
-    nominal: Params,
-    truth: Params,
-) -> SimRobot {
+pub fn robot_with_truth(urdf: &Urdf, chain: Chain, nominal: Params, truth: Params) -> SimRobot {
     SimRobot {
         nominal: urdf.clone(),
         actual_text: String::new(),

@@ -18,16 +18,17 @@ use rand_chacha::ChaCha8Rng;
 use urdfcal::axis::{AxisFitOptions, AxisWarning, PlaneMethod};
 use urdfcal::axis::{JointAxis, SweepError, SweepFit};
 use urdfcal::calibrate::{calibrate, CalibrateOptions, Method};
-use urdfcal::model::Params;
 use urdfcal::data::{Sweep, SweepSet};
-use urdfcal::model::{Chain, Kinematics};
 use urdfcal::model::patch::origin_edits;
+use urdfcal::model::Params;
+use urdfcal::model::{Chain, Kinematics};
 use urdfcal::sim::{paper_robot, simulate, SimOptions, SimRobot};
 use urdfcal::urdf::rpy::rotation_from_rpy;
 use urdfcal::urdf::write::{patch, OriginEdit};
 use urdfcal::urdf::Urdf;
 
 /// The sweeps' fits, the axes and the unswept joints of [`urdfcal::axis::measure_axes`].
+#[allow(clippy::result_large_err, clippy::type_complexity)]
 fn measure(
     chain: &Chain,
     params: &mut Params,
@@ -300,8 +301,7 @@ fn other_joints_away_from_zero_during_the_sweeps() {
                 .all(|(_, v)| v.abs() > 1e-3));
         }
         let mut params = robot.nominal_params.clone();
-        let (_, axes, _) =
-            measure(&chain, &mut params, &set, &AxisFitOptions::default()).unwrap();
+        let (_, axes, _) = measure(&chain, &mut params, &set, &AxisFitOptions::default()).unwrap();
         for (ax, s) in axes.iter().zip(&set.sweeps) {
             let j = chain.joint_index(&ax.joint).unwrap();
             let want = world_axis(&chain, &truth, s.joints(0, 7), j);

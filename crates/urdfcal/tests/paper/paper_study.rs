@@ -16,10 +16,10 @@
 //! (SPEC §6: lsq ≈ 1.63 mm, paper settings ≈ 1.79 mm; paper Table 4: 2.49 mm; noise
 //! floor 1.596 mm.)
 
-use urdfcal::calibrate::{CalibrateOptions, KfConfig, KfPreset, Method};
-use urdfcal::report::noise_floor_mean;
 use urdfcal::calibrate::compare::MethodSpec;
 use urdfcal::calibrate::study::{median_band, run_trials, Trial};
+use urdfcal::calibrate::{CalibrateOptions, KfConfig, KfPreset, Method};
+use urdfcal::report::noise_floor_mean;
 use urdfcal::sim::{paper_robot, SimOptions};
 use urdfcal::urdf::Urdf;
 
