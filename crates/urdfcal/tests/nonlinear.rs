@@ -15,6 +15,8 @@ mod nonlinear_ekf;
 mod nonlinear_ident;
 #[path = "nonlinear/nonlinear_jacobian.rs"]
 mod nonlinear_jacobian;
+#[path = "nonlinear/nonlinear_kinds.rs"]
+mod nonlinear_kinds;
 #[path = "nonlinear/nonlinear_recovery.rs"]
 mod nonlinear_recovery;
 #[path = "nonlinear/nonlinear_robust.rs"]

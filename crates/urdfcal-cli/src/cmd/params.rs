@@ -44,7 +44,6 @@ pub fn run(a: Args) -> CliResult {
         "chain {} -> {}: the paper's parameter extraction (§2)",
         chain.base_link, chain.tip_link
     );
-    let lay = chain.layout();
     let mut t = Table::new([
         "row",
         "joint",
@@ -54,8 +53,8 @@ pub fn run(a: Args) -> CliResult {
         "y [mm]",
         "z [mm]",
     ]);
-    let mm = |i: usize, fixed: bool| {
-        let s = format!("{:.3}", nominal[i] * 1e3);
+    let mm = |v: f64, fixed: bool| {
+        let s = format!("{:.3}", v * 1e3);
         if fixed {
             format!("{s} (x)")
         } else {
@@ -63,7 +62,7 @@ pub fn run(a: Args) -> CliResult {
         }
     };
     for (k, row) in scheme.rows.iter().enumerate() {
-        let b = lay.origin_xyz(k);
+        let o = nominal.origin(k);
         let a3 = row.axis_in_parent;
         t.row([
             (k + 1).to_string(),
@@ -82,20 +81,20 @@ pub fn run(a: Args) -> CliResult {
                     }
                 )
             },
-            mm(b, row.prismatic || row.fixed == 0),
-            mm(b + 1, row.prismatic || row.fixed == 1),
-            mm(b + 2, row.prismatic || row.fixed == 2),
+            mm(o.x, row.prismatic || row.fixed == 0),
+            mm(o.y, row.prismatic || row.fixed == 1),
+            mm(o.z, row.prismatic || row.fixed == 2),
         ]);
     }
-    let tl = lay.tool();
+    let tool = nominal.tool();
     t.row([
         (scheme.rows.len() + 1).to_string(),
         "tool point".to_string(),
         "-".to_string(),
         "-".to_string(),
-        mm(tl, false),
-        mm(tl + 1, false),
-        mm(tl + 2, false),
+        mm(tool.x, false),
+        mm(tool.y, false),
+        mm(tool.z, false),
     ]);
     print!("{}", t.render());
     println!(
