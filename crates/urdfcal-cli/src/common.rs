@@ -100,8 +100,9 @@ where
 }
 
 impl From<urdfcal::data::DataError> for CliError {
-    /// A missing column's hint (which columns the header must name) goes on its own
-    /// `hint:` line instead of in parentheses after the message.
+    /// A missing column's or a bad cell's hint (which columns the header must name, how
+    /// to convert millimetres) goes on its own `hint:` line instead of in parentheses
+    /// after the message.
     fn from(e: urdfcal::data::DataError) -> Self {
         match e {
             urdfcal::data::DataError::MissingColumn {
@@ -109,6 +110,13 @@ impl From<urdfcal::data::DataError> for CliError {
                 column,
                 hint: Some(hint),
             } => CliError::with_hint(format!("{file}: missing column '{column}'"), hint),
+            urdfcal::data::DataError::BadCell {
+                file,
+                line,
+                column,
+                message,
+                hint: Some(hint),
+            } => CliError::with_hint(format!("{file}:{line}: column '{column}': {message}"), hint),
             e => CliError::input(e),
         }
     }

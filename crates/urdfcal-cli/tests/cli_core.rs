@@ -19,6 +19,7 @@ mod info;
 use helpers::*;
 use predicates::prelude::*;
 use predicates::str::contains;
+use std::path::Path;
 
 #[test]
 fn help_and_version_exit_0() {
@@ -79,4 +80,30 @@ fn bad_usage_exits_2() {
         .assert()
         .code(2)
         .stderr(contains("three numbers"));
+}
+
+/// The README's poses-file example is a pose of the default chain: `validate` on it
+/// (embedded Baxter, `base` -> `left_hand_link`, no tool) finds an error below the
+/// example's 6-decimal rounding.
+#[test]
+fn readme_poses_example_fits_the_default_chain() {
+    let readme = text(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md"));
+    let section = &readme[readme.find("**Poses CSV**").expect("poses section")..];
+    let start = section.find("```csv\n").expect("csv block") + "```csv\n".len();
+    let block = &section[start..start + section[start..].find("```").expect("block end")];
+    let dir = tempfile::tempdir().unwrap();
+    let poses = dir.path().join("example.csv");
+    std::fs::write(&poses, block).unwrap();
+    let v = json_of(
+        &urdfcal()
+            .args(["validate", "--json", "--poses"])
+            .arg(&poses)
+            .assert()
+            .success(),
+    );
+    let err = v["vs_measured"]["max_m"].as_f64().unwrap();
+    assert!(
+        err < 1e-6,
+        "README example is {err} m off the default chain"
+    );
 }

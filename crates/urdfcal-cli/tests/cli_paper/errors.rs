@@ -89,7 +89,9 @@ fn millimetres_instead_of_metres() {
     calibrate(&sim, &["--method", "lsq", "--poses", &p])
         .code(2)
         .stderr(contains("mm.csv:2: column 'x'"))
-        .stderr(contains("millimetres").and(contains("divide by 1000")));
+        .stderr(contains("millimetres"))
+        // The fix on the `hint:` line the exit-code paragraph of the README promises.
+        .stderr(contains("\nhint: divide by 1000"));
 }
 
 #[test]

@@ -63,7 +63,7 @@ pub enum DataError {
     /// One cell is wrong: empty, not a finite number, implausible (millimetres where
     /// metres are expected, a non-positive `sigma`), an unknown joint name, or a joint
     /// other than the swept one moving during a sweep.
-    #[error("{file}:{line}: column '{column}': {message}")]
+    #[error("{file}:{line}: column '{column}': {message}{}", hint_suffix(.hint))]
     BadCell {
         /// The file.
         file: String,
@@ -73,6 +73,8 @@ pub enum DataError {
         column: String,
         /// What is wrong with the value.
         message: String,
+        /// How to fix it, when that is known (e.g. `divide by 1000`).
+        hint: Option<String>,
     },
     /// The file as a whole is unusable (empty, no data rows, a sweep with too few
     /// distinct points, ...).

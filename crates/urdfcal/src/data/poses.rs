@@ -222,6 +222,7 @@ impl PoseSet {
                         line: t.line(row),
                         column: "sigma".into(),
                         message: format!("sigma must be positive (metres), got {v}"),
+                        hint: None,
                     });
                 }
                 if v > 0.1 {
@@ -229,10 +230,8 @@ impl PoseSet {
                         file: file.into(),
                         line: t.line(row),
                         column: "sigma".into(),
-                        message: format!(
-                            "sigma = {v} m is implausibly large: sigma is in metres \
-                             (hint: 1 mm is 0.001)"
-                        ),
+                        message: format!("sigma = {v} m is implausibly large: sigma is in metres"),
+                        hint: Some("1 mm is 0.001".into()),
                     });
                 }
                 s.push(v);

@@ -105,6 +105,7 @@ impl SweepSet {
                         "'{joint}' is not a joint of the chain (joints: {})",
                         names.join(", ")
                     ),
+                    hint: None,
                 });
             };
             let target = target_col.map(|c| t.text(row, c).to_string());
@@ -145,6 +146,7 @@ impl SweepSet {
                                  sweep of '{joint}': only the swept joint may move",
                                 names[j], s.lines[0]
                             ),
+                            hint: None,
                         });
                     }
                 }

@@ -89,6 +89,7 @@ impl Table {
             line: *line,
             column: self.header[col].clone(),
             message,
+            hint: None,
         };
         if cell.is_empty() {
             return Err(bad("empty cell, expected a number".into()));
@@ -166,10 +167,10 @@ pub(crate) fn check_metres(
             column: column.to_string(),
             message: format!(
                 "{value} m is implausibly far from the robot (more than {} m): \
-                 coordinates must be in metres; were they written in millimetres? \
-                 (hint: divide by 1000)",
+                 coordinates must be in metres; were they written in millimetres?",
                 super::MAX_PLAUSIBLE_COORDINATE_M
             ),
+            hint: Some("divide by 1000 (files are in metres)".into()),
         });
     }
     Ok(())

@@ -64,11 +64,14 @@ pub fn noise_floor_mean(sigma: f64) -> f64 {
 
 /// `E‖e‖` for `e ~ N(0, Σ)`, Σ a 3×3 covariance.
 ///
-/// With the eigenvalues `λ_i` of Σ, `‖e‖² = Σ λ_i z_i²`. Using
+/// With the eigenvalues `λ_i` of Σ (scaled so that the largest is 1, and the result
+/// multiplied back by `√λ_max`), `‖e‖² = Σ λ_i z_i²`. Using
 /// `E√X = (1/(2√π)) ∫₀^∞ (1 − E e^{−tX}) t^{−3/2} dt` and
-/// `E e^{−tX} = Π (1 + 2tλ_i)^{−1/2}`, the expectation is a one-dimensional integral,
-/// evaluated here by Gauss–Legendre quadrature after the substitution `t = s²/(1−s)²`-like
-/// mapping of [0, ∞) to [0, 1). Accurate to ~1e-10 relative; exact for Σ = σ²I.
+/// `E e^{−tX} = Π (1 + 2tλ_i)^{−1/2}`, the expectation is a one-dimensional integral;
+/// the substitutions `t = u²` and `u = tan θ` map it to
+/// `(1/√π) ∫₀^{π/2} (1 − Π(1 + 2 tan²θ λ_i)^{−1/2}) / sin²θ dθ`, evaluated by 16-point
+/// Gauss–Legendre on 64 panels of θ. Agrees with the closed forms `2σ√(2/π)` (Σ = σ²I)
+/// to 1e-9 and `σ√(2/π)` (rank 1) to 1e-8, and with Monte Carlo (tests below).
 pub fn expected_norm(cov: &Matrix3<f64>) -> f64 {
     let eig = SymmetricEigen::new(*cov);
     let lam: Vec<f64> = eig.eigenvalues.iter().map(|l| l.max(0.0)).collect();

@@ -135,6 +135,26 @@ fn table3_study_100_trials_lsq_1_631_paper_1_785_table4_2_466() {
     );
     assert!(paper > 1.70e-3 && paper < 1.95e-3, "{report}");
     assert!(table4 > 2.2e-3 && table4 < 2.8e-3, "{report}");
+    // The medians of the table in this file's docs, to the printed digits (the trials
+    // are seeded, so they are reproducible).
+    let printed = [
+        ("nominal", m.nominal, 10.828),
+        ("lsq", lsq, 1.631),
+        ("lsq vs truth", lsq_t, 0.319),
+        ("kf paper", paper, 1.785),
+        ("kf paper vs truth", m.methods[2].1, 0.797),
+        ("kf paper-table4", table4, 2.466),
+        ("kf paper-table4 vs truth", m.methods[3].1, 1.930),
+        ("bound", m.bound.0, 1.627),
+        ("bound vs truth", m.bound.1, 0.314),
+    ];
+    for (name, got, want_mm) in printed {
+        assert!(
+            (mm(got) - want_mm).abs() <= 0.0005 + 1e-9,
+            "{name}: {:.4} mm, the docs say {want_mm} ({report})",
+            mm(got)
+        );
+    }
     // Least squares sits at the bound (the bound is an expectation; within 5 %).
     assert!((lsq - m.bound.0).abs() < 0.05 * m.bound.0, "{report}");
     assert!((lsq_t - m.bound.1).abs() < 0.15 * m.bound.1, "{report}");
