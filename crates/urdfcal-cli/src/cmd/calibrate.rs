@@ -173,7 +173,7 @@ pub fn run(a: Args) -> CliResult {
         .map(|p| PoseSet::from_path(p, &names))
         .transpose()?;
     if let Some(p) = &poses {
-        note_ignored(&p.file, &p.ignored_columns);
+        note_ignored(&p.file(), &p.ignored_columns());
     }
     if method.needs_poses() && poses.is_none() {
         return Err(CliError::with_hint(
@@ -254,8 +254,8 @@ pub fn print_summary(chain: &Chain, cal: &Calibration, rep: &CalibrationReport) 
     println!(
         "method {} on chain {} -> {}",
         cal.method.as_str(),
-        chain.base_link,
-        chain.tip_link
+        chain.base_link(),
+        chain.tip_link()
     );
     if !rep.sweeps.is_empty() {
         let origins = chain.origins(cal.params.as_slice());

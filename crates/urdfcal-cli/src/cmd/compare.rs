@@ -36,7 +36,7 @@ pub fn run(a: Args) -> CliResult {
     let chain = &r.chain;
     let names = chain.joint_names();
     let poses = PoseSet::from_path(&a.poses, &names)?;
-    note_ignored(&poses.file, &poses.ignored_columns);
+    note_ignored(&poses.file(), &poses.ignored_columns());
     let validate = PoseSet::from_path(&a.validate, &names)?;
     let sweeps = a
         .sweeps
@@ -83,7 +83,7 @@ pub fn run(a: Args) -> CliResult {
     }
     if a.json {
         let out = json!({
-            "identify": poses.file, "validate": validate.file,
+            "identify": poses.file(), "validate": validate.file(),
             "noise_floor_mean_m": noise_floor_mean(sigma),
             "bound": bound,
             "bound_lm_parameters": lm_bound,
@@ -141,9 +141,9 @@ pub fn run(a: Args) -> CliResult {
     println!(
         "{} identification poses ({}), {} validation poses ({})",
         poses.len(),
-        poses.file,
+        poses.file(),
         validate.len(),
-        validate.file
+        validate.file()
     );
     print!("{}", t.render());
     for f in failures {

@@ -23,7 +23,7 @@ pub fn run(a: Args) -> CliResult {
     let reg = Registry::new(chain);
     let nominal = chain.nominal_params(a.tool.point());
     let joints: Vec<_> = chain
-        .joints
+        .joints()
         .iter()
         .map(|j| {
             let uj = &r.urdf.joints[j.urdf_index];
@@ -52,8 +52,8 @@ pub fn run(a: Args) -> CliResult {
         let out = json!({
             "robot": r.urdf.name,
             "file": r.urdf.file_name,
-            "base": chain.base_link,
-            "tip": chain.tip_link,
+            "base": chain.base_link(),
+            "tip": chain.tip_link(),
             "tree": tree
                 .iter()
                 .map(|e| json!({
@@ -64,8 +64,8 @@ pub fn run(a: Args) -> CliResult {
                     "type": e.joint.map(|j| j.kind.as_str()),
                 }))
                 .collect::<Vec<_>>(),
-            "links": chain.links.iter().map(|l| &l.name).collect::<Vec<_>>(),
-            "fixed_joints": chain.fixed_joints,
+            "links": chain.links().iter().map(|l| &l.name).collect::<Vec<_>>(),
+            "fixed_joints": chain.fixed_joints(),
             "joints": joints,
             "parameters": params,
         });
@@ -77,15 +77,15 @@ pub fn run(a: Args) -> CliResult {
     print!("{}", render_tree(&tree));
     println!(
         "\nchain {} -> {}: {} movable joints, {} fixed joints folded in",
-        chain.base_link,
-        chain.tip_link,
+        chain.base_link(),
+        chain.tip_link(),
         chain.dof(),
-        chain.fixed_joints.len()
+        chain.fixed_joints().len()
     );
     println!(
         "links: {}",
         chain
-            .links
+            .links()
             .iter()
             .map(|l| l.name.as_str())
             .collect::<Vec<_>>()
@@ -99,7 +99,7 @@ pub fn run(a: Args) -> CliResult {
         "axis",
         "limits",
     ]);
-    for (j, js) in chain.joints.iter().zip(&joints) {
+    for (j, js) in chain.joints().iter().zip(&joints) {
         let uj = &r.urdf.joints[j.urdf_index];
         let v3 = |v: &nalgebra::Vector3<f64>| format!("{:.6} {:.6} {:.6}", v.x, v.y, v.z);
         t.row([

@@ -28,8 +28,8 @@ pub fn run(a: Args) -> CliResult {
     };
     if a.json {
         let out = json!({
-            "base": chain.base_link,
-            "tip": chain.tip_link,
+            "base": chain.base_link(),
+            "tip": chain.tip_link(),
             "rows": scheme.rows,
             "n_orientation": scheme.n_orientation,
             "n_position": scheme.n_position,
@@ -42,7 +42,8 @@ pub fn run(a: Args) -> CliResult {
     }
     println!(
         "chain {} -> {}: the paper's parameter extraction (§2)",
-        chain.base_link, chain.tip_link
+        chain.base_link(),
+        chain.tip_link()
     );
     let mut t = Table::new([
         "row",

@@ -146,7 +146,7 @@ pub fn write_simulation(dir: &Path, s: &Simulation, args: &SimArgs) -> CliResult
             CliError::input(format!("{}: cannot write: {e}", dir.join(name).display()))
         })
     };
-    w("nominal.urdf", s.robot.nominal.source.as_bytes())?;
+    w("nominal.urdf", s.robot.nominal.source().as_bytes())?;
     w("actual.urdf", s.robot.actual_text.as_bytes())?;
     let mut buf = Vec::new();
     write_poses(&mut buf, &s.identify).map_err(anyhow::Error::from)?;
@@ -186,8 +186,8 @@ pub fn truth_json(s: &Simulation, args: &SimArgs) -> serde_json::Value {
         "scenario": args.scenario.as_str(),
         "seed": args.seed,
         "noise_m": args.noise_mm * 1e-3,
-        "base": chain.base_link,
-        "tip": chain.tip_link,
+        "base": chain.base_link(),
+        "tip": chain.tip_link(),
         "tool": t.tool().as_slice(),
         "parameters": params,
         "origins": origins,

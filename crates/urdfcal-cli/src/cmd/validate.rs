@@ -60,7 +60,7 @@ pub fn run(a: Args) -> CliResult {
     }
     let names = chain.joint_names();
     let poses = PoseSet::from_path(&a.poses, &names)?;
-    note_ignored(&poses.file, &poses.ignored_columns);
+    note_ignored(&poses.file(), &poses.ignored_columns());
     let kin = chain.kinematics(params.as_slice());
     let errs = PoseErrors::of(&kin, &poses);
     let sum = errs.summary();
@@ -73,7 +73,7 @@ pub fn run(a: Args) -> CliResult {
         w.write_record(&header).map_err(anyhow::Error::from)?;
         for i in 0..poses.len() {
             let e: &Vector3<f64> = &errs.measured[i];
-            let mut rec = vec![i.to_string(), poses.lines[i].to_string()];
+            let mut rec = vec![i.to_string(), poses.lines()[i].to_string()];
             rec.extend([e.x, e.y, e.z, e.norm()].iter().map(|v| format!("{v:?}")));
             if let Some(t) = &errs.truth {
                 let e = t[i];
@@ -88,7 +88,7 @@ pub fn run(a: Args) -> CliResult {
         println!("{}", serde_json::to_string_pretty(&sum).expect("json"));
         return Ok(());
     }
-    println!("{} poses of {}", poses.len(), poses.file);
+    println!("{} poses of {}", poses.len(), poses.file());
     print!(
         "{}",
         stats_table(&[

@@ -53,12 +53,12 @@ fn writes_six_files_that_match_the_library() {
         // identify.csv re-reads with its sigma and truth columns, every digit kept.
         let id = PoseSet::from_path(&sim.path("identify.csv"), &names).unwrap();
         assert_eq!(id.len(), 150);
-        assert_eq!(id.sigma.as_deref(), Some(&[1e-3; 150][..]));
-        assert_eq!(id.q, mem.identify.q);
-        assert_eq!(id.measured, mem.identify.measured);
-        assert_eq!(id.truth, mem.identify.truth);
+        assert_eq!(id.sigma().as_deref(), Some(&[1e-3; 150][..]));
+        assert_eq!(id.q(), mem.identify.q());
+        assert_eq!(id.measured(), mem.identify.measured());
+        assert_eq!(id.truth(), mem.identify.truth());
         let va = PoseSet::from_path(&sim.path("validate.csv"), &names).unwrap();
-        assert_eq!(va.measured, mem.validate.measured);
+        assert_eq!(va.measured(), mem.validate.measured());
         let sw = SweepSet::from_path(&sim.path("sweeps.csv"), Some(&names)).unwrap();
         assert_eq!(sw.sweeps.len(), 7);
         for (a, b) in sw.sweeps.iter().zip(&mem.sweeps.sweeps) {
@@ -85,7 +85,7 @@ fn writes_six_files_that_match_the_library() {
                 .as_slice(),
         );
         let mut worst: f64 = 0.0;
-        for (i, t) in id.truth.as_ref().unwrap().iter().enumerate() {
+        for (i, t) in id.truth().as_ref().unwrap().iter().enumerate() {
             worst = worst.max((kin.tool_position(id.joints(i)) - t).norm());
         }
         assert!(worst < 1e-8, "{scenario}: {worst:e}");
@@ -96,7 +96,7 @@ fn writes_six_files_that_match_the_library() {
             nc.nominal_params(Vector3::new(tool[0], tool[1], tool[2]))
                 .as_slice(),
         );
-        let t0 = id.truth.as_ref().unwrap()[0];
+        let t0 = id.truth().as_ref().unwrap()[0];
         assert!((nk.tool_position(id.joints(0)) - t0).norm() > 1e-3);
         // truth.json's `origins` turn nominal.urdf into actual.urdf, byte for byte.
         let applied = sim.path("applied.urdf");

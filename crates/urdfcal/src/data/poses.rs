@@ -9,27 +9,85 @@ use std::io::Write;
 #[derive(Debug, Clone, PartialEq)]
 pub struct PoseSet {
     /// File name used in messages.
-    pub file: String,
+    pub(crate) file: String,
     /// The chain's joint names, in chain order (the column order of `q`).
-    pub joint_names: Vec<String>,
+    pub(crate) joint_names: Vec<String>,
     /// Joint values, row-major: pose `i` is `q[i * dof .. (i + 1) * dof]`.
-    pub q: Vec<f64>,
+    pub(crate) q: Vec<f64>,
     /// Measured tool point per pose (metres); empty when read without positions.
-    pub measured: Vec<Vector3<f64>>,
+    pub(crate) measured: Vec<Vector3<f64>>,
     /// Per-pose measurement standard deviation (metres), from the `sigma` column.
-    pub sigma: Option<Vec<f64>>,
+    pub(crate) sigma: Option<Vec<f64>>,
     /// The noise-free position (`x_true,y_true,z_true`), when the file has it.
-    pub truth: Option<Vec<Vector3<f64>>>,
+    pub(crate) truth: Option<Vec<Vector3<f64>>>,
     /// The file line of each pose (for messages).
-    pub lines: Vec<usize>,
+    pub(crate) lines: Vec<usize>,
     /// Header columns that were not used.
-    pub ignored_columns: Vec<String>,
+    pub(crate) ignored_columns: Vec<String>,
 }
 
 const POSITION: [&str; 3] = ["x", "y", "z"];
 const TRUTH: [&str; 3] = ["x_true", "y_true", "z_true"];
 
 impl PoseSet {
+    /// File name used in messages.
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
+    /// The chain's joint names, in chain order (the column order of [`PoseSet::q`]).
+    pub fn joint_names(&self) -> &[String] {
+        &self.joint_names
+    }
+
+    /// Joint values, row-major: pose `i` is `q[i * dof .. (i + 1) * dof]` (radians, or
+    /// metres for prismatic joints); see [`PoseSet::joints`].
+    pub fn q(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// Measured tool point per pose (metres, measurement frame); empty when read
+    /// without positions.
+    pub fn measured(&self) -> &[Vector3<f64>] {
+        &self.measured
+    }
+
+    /// Per-pose measurement standard deviation (metres), from the `sigma` column.
+    pub fn sigma(&self) -> Option<&[f64]> {
+        self.sigma.as_deref()
+    }
+
+    /// The noise-free position (`x_true,y_true,z_true`), when the file has it.
+    pub fn truth(&self) -> Option<&[Vector3<f64>]> {
+        self.truth.as_deref()
+    }
+
+    /// The file line of each pose (for messages).
+    pub fn lines(&self) -> &[usize] {
+        &self.lines
+    }
+
+    /// Header columns that were not used.
+    pub fn ignored_columns(&self) -> &[String] {
+        &self.ignored_columns
+    }
+
+    /// The measured points, to transform or corrupt them (one per pose).
+    pub fn measured_mut(&mut self) -> &mut [Vector3<f64>] {
+        &mut self.measured
+    }
+
+    /// Sets (or removes) the per-pose σ.
+    ///
+    /// # Panics
+    /// If the number of σ is not the number of poses.
+    pub fn set_sigma(&mut self, sigma: Option<Vec<f64>>) {
+        if let Some(s) = &sigma {
+            assert_eq!(s.len(), self.len(), "one sigma per pose");
+        }
+        self.sigma = sigma;
+    }
+
     /// Number of poses.
     pub fn len(&self) -> usize {
         self.lines.len()

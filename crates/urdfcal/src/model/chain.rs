@@ -29,21 +29,21 @@ use crate::urdf::{JointKind, Limit, Origin, Urdf};
 pub struct Chain {
     /// URDF link the chain starts from: the frame `F_0`, placed in the measurement frame
     /// by the base parameters.
-    pub base_link: String,
+    pub(crate) base_link: String,
     /// URDF link the chain ends at; the tool point is fixed in its frame.
-    pub tip_link: String,
+    pub(crate) tip_link: String,
     /// Name of the URDF file the chain came from (for messages).
-    pub file_name: String,
+    pub(crate) file_name: String,
     /// Movable joints (revolute, continuous, prismatic) from base to tip.
-    pub joints: Vec<ChainJoint>,
+    pub(crate) joints: Vec<ChainJoint>,
     /// Every link on the path base..=tip, in order, with where it hangs.
-    pub links: Vec<ChainLink>,
+    pub(crate) links: Vec<ChainLink>,
     /// Constant transform from the last movable joint's child link (the base link if
     /// there is none) to the tip link (fixed joints after the last movable joint).
     /// Identity if none.
-    pub last_from_tip: Isometry3<f64>,
+    pub(crate) last_from_tip: Isometry3<f64>,
     /// URDF joint names of fixed joints on the path (kept constant, never edited).
-    pub fixed_joints: Vec<String>,
+    pub(crate) fixed_joints: Vec<String>,
 }
 
 /// How a movable joint moves its child.
@@ -213,6 +213,41 @@ impl Chain {
             super::BAXTER_LEFT_TIP,
         )
         .expect("embedded Baxter has the chain base -> left_hand_link")
+    }
+
+    /// URDF link the chain starts from (the frame `F_0`, placed in the measurement frame by the base parameters).
+    pub fn base_link(&self) -> &str {
+        &self.base_link
+    }
+
+    /// URDF link the chain ends at; the tool point is fixed in its frame.
+    pub fn tip_link(&self) -> &str {
+        &self.tip_link
+    }
+
+    /// Name of the URDF file the chain came from (for messages).
+    pub fn file_name(&self) -> &str {
+        &self.file_name
+    }
+
+    /// Movable joints (revolute, continuous, prismatic), base to tip.
+    pub fn joints(&self) -> &[ChainJoint] {
+        &self.joints
+    }
+
+    /// Every link on the path base..=tip, in order, with where it hangs.
+    pub fn links(&self) -> &[ChainLink] {
+        &self.links
+    }
+
+    /// Constant transform from the last movable joint's child link (the base link if there is none) to the tip link; identity if none.
+    pub fn last_from_tip(&self) -> Isometry3<f64> {
+        self.last_from_tip
+    }
+
+    /// URDF names of the fixed joints on the path (kept constant, never edited).
+    pub fn fixed_joints(&self) -> &[String] {
+        &self.fixed_joints
     }
 
     /// Number of movable joints.

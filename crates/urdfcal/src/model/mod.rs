@@ -16,21 +16,18 @@
 //! joint vectors without allocating.
 //!
 //! ```
-//! use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-//! use urdfcal::model::{Chain, ChainJoint, ChainLink, Motion};
-//! use urdfcal::urdf::Origin;
+//! use nalgebra::Vector3;
+//! use urdfcal::model::Chain;
+//! use urdfcal::urdf::Urdf;
 //! // A planar two-link arm: joints about z, links of 1 m along x.
-//! let joint = |name: &str, x: f64| ChainJoint {
-//!     name: name.into(), urdf_index: 0, motion: Motion::Revolute, continuous: true,
-//!     axis: Vector3::z_axis(), origin: Origin { xyz: Vector3::new(x, 0.0, 0.0), ..Default::default() },
-//!     prev_from_parent: Isometry3::identity(), limit: None,
-//! };
-//! let chain = Chain {
-//!     base_link: "base".into(), tip_link: "l2".into(), file_name: "example".into(),
-//!     joints: vec![joint("j1", 0.0), joint("j2", 1.0)],
-//!     links: vec![],
-//!     last_from_tip: Isometry3::identity(), fixed_joints: vec![],
-//! };
+//! let urdf = Urdf::parse(r#"<robot name="planar">
+//!   <link name="base"/> <link name="l1"/> <link name="l2"/>
+//!   <joint name="j1" type="continuous"><parent link="base"/><child link="l1"/>
+//!     <axis xyz="0 0 1"/></joint>
+//!   <joint name="j2" type="continuous"><parent link="l1"/><child link="l2"/>
+//!     <origin xyz="1 0 0"/><axis xyz="0 0 1"/></joint>
+//! </robot>"#, "planar.urdf").unwrap();
+//! let chain = Chain::new(&urdf, "base", "l2").unwrap();
 //! let params = chain.nominal_params(Vector3::new(1.0, 0.0, 0.0));
 //! let k = chain.kinematics(params.as_slice());
 //! let p = k.tool_position(&[std::f64::consts::FRAC_PI_2, -std::f64::consts::FRAC_PI_2]);

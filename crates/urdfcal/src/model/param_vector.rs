@@ -14,7 +14,7 @@
 //! assert_eq!(p.tool(), Vector3::new(0.0, 0.0, 0.1));
 //! p.set_base(&Vector3::new(0.5, 0.0, 0.0), &Vector3::zeros());
 //! assert_eq!(p.world_from_base().translation.vector.x, 0.5);
-//! assert_eq!(p.origin(0), chain.joints[0].origin.xyz);
+//! assert_eq!(p.origin(0), chain.joints()[0].origin.xyz);
 //! ```
 
 use super::layout::Layout;

@@ -7,18 +7,15 @@
 //! fall into the [`Group`]s `positions`, `orientations`, `offsets`, `base`, `tool`.
 //!
 //! ```
-//! use urdfcal::model::{Chain, ChainJoint, Motion};
+//! use urdfcal::model::Chain;
 //! use urdfcal::params::{Group, Registry};
-//! use nalgebra::{Isometry3, Vector3};
-//! let chain = Chain {
-//!     base_link: "base".into(), tip_link: "hand".into(), file_name: "example".into(),
-//!     joints: vec![ChainJoint {
-//!         name: "left_s0".into(), urdf_index: 0, motion: Motion::Revolute, continuous: false,
-//!         axis: Vector3::z_axis(), origin: Default::default(),
-//!         prev_from_parent: Isometry3::identity(), limit: None,
-//!     }],
-//!     links: vec![], last_from_tip: Isometry3::identity(), fixed_joints: vec![],
-//! };
+//! use urdfcal::urdf::Urdf;
+//! let urdf = Urdf::parse(r#"<robot name="one">
+//!   <link name="base"/> <link name="hand"/>
+//!   <joint name="left_s0" type="revolute"><parent link="base"/><child link="hand"/>
+//!     <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+//! </robot>"#, "one.urdf").unwrap();
+//! let chain = Chain::new(&urdf, "base", "hand").unwrap();
 //! let reg = Registry::new(&chain);
 //! assert_eq!(reg.len(), 16);
 //! assert_eq!(reg.index_of("left_s0.dphi.z"), Some(5));

@@ -29,7 +29,7 @@ pub struct Urdf {
     /// Name shown in error messages (a path, or `<embedded baxter.urdf>`).
     pub file_name: String,
     /// The original text, byte for byte.
-    pub source: String,
+    pub(crate) source: String,
     /// Links in file order.
     pub links: Vec<Link>,
     /// Joints in file order.
@@ -183,31 +183,104 @@ impl Origin {
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Loc {
     /// Line (1-based) of the element's start.
-    pub line: u32,
+    pub(crate) line: u32,
     /// Column (1-based, in characters) of the element's start.
-    pub col: u32,
+    pub(crate) col: u32,
     /// Byte range of the whole element in [`Urdf::source`].
-    pub bytes: Range<usize>,
+    pub(crate) bytes: Range<usize>,
+}
+
+impl Loc {
+    /// A position without a byte range (for a URDF built in memory, see
+    /// [`Urdf::in_memory`]).
+    pub fn at(line: u32, col: u32) -> Loc {
+        Loc {
+            line,
+            col,
+            bytes: 0..0,
+        }
+    }
+
+    /// Line (1-based) of the element's start.
+    pub fn line(&self) -> u32 {
+        self.line
+    }
+
+    /// Column (1-based, in characters) of the element's start.
+    pub fn col(&self) -> u32 {
+        self.col
+    }
+
+    /// Byte range of the whole element in [`Urdf::source`].
+    pub fn bytes(&self) -> Range<usize> {
+        self.bytes.clone()
+    }
 }
 
 /// Byte positions needed to patch a joint's origin in place.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct OriginLoc {
     /// The `<origin .../>` element, if the joint has one.
-    pub element: Option<Range<usize>>,
+    pub(crate) element: Option<Range<usize>>,
     /// The value (between the quotes) of its `xyz` attribute, if present.
-    pub xyz_value: Option<Range<usize>>,
+    pub(crate) xyz_value: Option<Range<usize>>,
     /// The value (between the quotes) of its `rpy` attribute, if present.
-    pub rpy_value: Option<Range<usize>>,
+    pub(crate) rpy_value: Option<Range<usize>>,
     /// Byte offset just after the origin's tag name (`<origin|`), where a missing
     /// attribute is inserted.
-    pub after_tag_name: Option<usize>,
+    pub(crate) after_tag_name: Option<usize>,
     /// Byte offset of the start of the joint's first child element, where a missing
     /// `<origin/>` is inserted (or, for an empty `<joint/>`, its end).
-    pub first_child: Option<usize>,
+    pub(crate) first_child: Option<usize>,
+}
+
+impl OriginLoc {
+    /// The `<origin .../>` element, if the joint has one.
+    pub fn element(&self) -> Option<Range<usize>> {
+        self.element.clone()
+    }
+
+    /// The value (between the quotes) of its `xyz` attribute, if present.
+    pub fn xyz_value(&self) -> Option<Range<usize>> {
+        self.xyz_value.clone()
+    }
+
+    /// The value (between the quotes) of its `rpy` attribute, if present.
+    pub fn rpy_value(&self) -> Option<Range<usize>> {
+        self.rpy_value.clone()
+    }
+
+    /// Byte offset just after the origin's tag name (`<origin|`).
+    pub fn after_tag_name(&self) -> Option<usize> {
+        self.after_tag_name
+    }
+
+    /// Byte offset of the start of the joint's first child element (or, for an empty
+    /// `<joint/>`, its end).
+    pub fn first_child(&self) -> Option<usize> {
+        self.first_child
+    }
 }
 
 impl Urdf {
+    /// A URDF built in memory, without source text (to state a robot by hand, e.g. as
+    /// an independent check of the parser). It has no byte positions, so
+    /// [`write::patch`] refuses it.
+    pub fn in_memory(name: &str, file_name: &str, links: Vec<Link>, joints: Vec<Joint>) -> Urdf {
+        Urdf {
+            name: name.to_string(),
+            file_name: file_name.to_string(),
+            source: String::new(),
+            links,
+            joints,
+        }
+    }
+
+    /// The text the URDF was parsed from (byte for byte; every [`Loc`] points into it).
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
     /// Parses URDF text. `file_name` is used in error messages only.
     pub fn parse(text: &str, file_name: &str) -> Result<Urdf, UrdfError> {
         parse::parse(text, file_name)

@@ -97,6 +97,12 @@ pub fn format_number(x: f64) -> String {
 /// similar name), a joint edited twice, a non-finite value, or byte positions that do
 /// not fit the text (a hand-built [`Urdf`]).
 pub fn patch(urdf: &Urdf, edits: &[OriginEdit]) -> Result<String, UrdfError> {
+    if urdf.source.is_empty() && !edits.is_empty() {
+        return Err(UrdfError::Io {
+            file: urdf.file_name.clone(),
+            message: "built in memory, without text to patch".into(),
+        });
+    }
     let mut splices: Vec<Splice> = Vec::new();
     let mut seen: Vec<&str> = Vec::new();
     for edit in edits {

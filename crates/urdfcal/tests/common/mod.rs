@@ -21,13 +21,7 @@ pub struct Builder {
 impl Builder {
     pub fn new(name: &str) -> Builder {
         Builder {
-            urdf: Urdf {
-                name: name.into(),
-                file_name: format!("{name}.urdf"),
-                source: String::new(),
-                links: vec![],
-                joints: vec![],
-            },
+            urdf: Urdf::in_memory(name, &format!("{name}.urdf"), vec![], vec![]),
         }
     }
 
@@ -73,11 +67,7 @@ impl Builder {
                 velocity: 1.0,
             }),
             mimic: None,
-            loc: Loc {
-                line,
-                col: 3,
-                bytes: 0..0,
-            },
+            loc: Loc::at(line, 3),
             origin_loc: OriginLoc::default(),
         });
         self

@@ -15,7 +15,7 @@ fn baxter_left_arm_structure() {
     assert_eq!(chain.dof(), 7);
     assert_eq!(chain.layout().len(), 58);
     assert_eq!(
-        chain.fixed_joints,
+        chain.fixed_joints(),
         ["torso_t0", "left_torso_arm_mount", "left_hand_joint"]
     );
     // base -> torso -> mount folded into s0's prev_from_parent.
@@ -24,15 +24,15 @@ fn baxter_left_arm_structure() {
         .unwrap()
         .origin
         .isometry();
-    let (dt, dr) = iso_diff(&chain.joints[0].prev_from_parent, &mount);
+    let (dt, dr) = iso_diff(&chain.joints()[0].prev_from_parent, &mount);
     assert!(dt < 1e-16 && dr < 1e-16);
-    for j in &chain.joints[1..] {
+    for j in &chain.joints()[1..] {
         assert_eq!(j.prev_from_parent, Isometry3::identity());
     }
     let hand = urdf.joint("left_hand_joint").unwrap().origin.isometry();
-    assert_eq!(chain.last_from_tip, hand);
+    assert_eq!(chain.last_from_tip(), hand);
     let links: Vec<(&str, Option<usize>)> = chain
-        .links
+        .links()
         .iter()
         .map(|l| (l.name.as_str(), l.after_joint))
         .collect();
@@ -52,8 +52,8 @@ fn baxter_left_arm_structure() {
             ("left_hand_link", Some(6)),
         ]
     );
-    assert_eq!(chain.links.last().unwrap().anchor_from_link, hand);
-    let s1 = &chain.joints[1];
+    assert_eq!(chain.links().last().unwrap().anchor_from_link, hand);
+    let s1 = &chain.joints()[1];
     assert_eq!(
         s1.urdf_index,
         urdf.joints
@@ -72,7 +72,7 @@ fn fixed_joints_between_movable_joints_are_folded() {
     let chain = Chain::new(&urdf, "world", "tip").unwrap();
     assert_eq!(chain.joint_names(), ["j1", "j2", "j3", "j4", "j5", "j6"]);
     assert_eq!(
-        chain.fixed_joints,
+        chain.fixed_joints(),
         [
             "world_to_base",
             "base_to_plate",
@@ -89,22 +89,22 @@ fn fixed_joints_between_movable_joints_are_folded() {
         dt < 1e-15 && dr < 1e-15
     };
     assert!(close(
-        &chain.joints[0].prev_from_parent,
+        &chain.joints()[0].prev_from_parent,
         &(o("world_to_base") * o("base_to_plate"))
     ));
-    assert!(close(&chain.joints[1].prev_from_parent, &o("f1")));
+    assert!(close(&chain.joints()[1].prev_from_parent, &o("f1")));
     assert!(close(
-        &chain.joints[4].prev_from_parent,
+        &chain.joints()[4].prev_from_parent,
         &(o("f2") * o("f3"))
     ));
-    assert!(close(&chain.last_from_tip, &(o("f_end1") * o("f_end2"))));
-    assert_eq!(chain.joints[2].motion, Motion::Prismatic);
-    assert!(chain.joints[3].continuous);
+    assert!(close(&chain.last_from_tip(), &(o("f_end1") * o("f_end2"))));
+    assert_eq!(chain.joints()[2].motion, Motion::Prismatic);
+    assert!(chain.joints()[3].continuous);
     assert_eq!(
-        chain.joints[3].axis.into_inner(),
+        chain.joints()[3].axis.into_inner(),
         Vector3::new(0.0, 0.0, -1.0)
     );
-    let l4c = &chain.links[chain.link_index("l4c").unwrap()];
+    let l4c = &chain.links()[chain.link_index("l4c").unwrap()];
     assert_eq!(l4c.after_joint, Some(3));
     assert!(close(&l4c.anchor_from_link, &(o("f2") * o("f3"))));
 }

@@ -65,8 +65,8 @@ fn world_from_links_matches_naive_frames_of_every_link() {
         let mut frames = vec![];
         k.world_from_links(&q, &mut frames);
         assert_eq!(frames.len(), naive.len());
-        assert_eq!(chain.links.len(), naive.len());
-        for ((link, frame), (name, expected)) in chain.links.iter().zip(&frames).zip(&naive) {
+        assert_eq!(chain.links().len(), naive.len());
+        for ((link, frame), (name, expected)) in chain.links().iter().zip(&frames).zip(&naive) {
             assert_eq!(&link.name, name);
             let (dt, dr) = iso_diff(frame, expected);
             assert!(dt < 1e-12 && dr < 1e-12, "{name}: {dt:e} {dr:e}");
@@ -158,7 +158,7 @@ fn zero_dof_chain_is_the_fixed_transform() {
     assert_eq!(out[2], k.tool_position(&[]));
     let same = Chain::new(&urdf, "l3", "l3").unwrap();
     assert_eq!(same.dof(), 0);
-    assert_eq!(same.links.len(), 1);
+    assert_eq!(same.links().len(), 1);
 }
 
 #[test]

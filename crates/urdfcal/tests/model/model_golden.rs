@@ -40,7 +40,7 @@ fn compare(urdf: &Urdf, file: &str) -> (f64, f64) {
         let (base, tip) = (c["base"].as_str().unwrap(), c["tip"].as_str().unwrap());
         let chain = Chain::new(urdf, base, tip).unwrap();
         assert_eq!(chain.joint_names(), strings(&c["joints"]));
-        let links: Vec<String> = chain.links.iter().map(|l| l.name.clone()).collect();
+        let links: Vec<String> = chain.links().iter().map(|l| l.name.clone()).collect();
         assert_eq!(links, strings(&c["links"]));
         let params = chain.nominal_params(Vector3::zeros());
         let k = chain.kinematics(params.as_slice());
@@ -52,7 +52,7 @@ fn compare(urdf: &Urdf, file: &str) -> (f64, f64) {
                 .map(|x| x.as_f64().unwrap())
                 .collect();
             k.world_from_links(&q, &mut frames);
-            for (link, frame) in chain.links.iter().zip(&frames) {
+            for (link, frame) in chain.links().iter().zip(&frames) {
                 let g = &s["frames"][&link.name];
                 let t = (frame.translation.vector - v3(&g["translation"]))
                     .abs()
@@ -109,7 +109,7 @@ fn paper_setup_wrist_tip_with_tool_matches_pinocchio() {
     let urdf = Urdf::baxter();
     let chain = Chain::new(&urdf, "base", "left_wrist").unwrap();
     assert_eq!(chain.dof(), 7);
-    assert_eq!(chain.last_from_tip, nalgebra::Isometry3::identity());
+    assert_eq!(chain.last_from_tip(), nalgebra::Isometry3::identity());
     let tool = Vector3::new(0.003, 0.004, 0.162);
     let k = chain.kinematics(chain.nominal_params(tool).as_slice());
     let data = golden("golden_fk_baxter.json");
@@ -146,13 +146,13 @@ fn embedded_baxter_chains() {
         ["left_s0", "left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2"]
     );
     assert_eq!(
-        chain.fixed_joints,
+        chain.fixed_joints(),
         ["torso_t0", "left_torso_arm_mount", "left_hand_joint"]
     );
     assert_eq!(chain.layout().len(), 58);
     // Same numbers as the hand-built copy.
     let by_hand = Chain::new(&baxter_by_hand(), "base", "left_hand_link").unwrap();
-    for (a, b) in chain.joints.iter().zip(&by_hand.joints) {
+    for (a, b) in chain.joints().iter().zip(by_hand.joints()) {
         assert_eq!(a.origin, b.origin, "{}", a.name);
         assert_eq!(a.axis, b.axis);
         assert_eq!(a.limit, urdf.joint(&a.name).unwrap().limit);

@@ -47,7 +47,7 @@ fn corrected_origins_reproduce_the_perturbed_kinematics() {
             // rpy stays on the nominal branch for small errors (away from gimbal lock,
             // where roll and yaw alone are ill-conditioned).
             if trial < 7 {
-                for ((_, o), j) in origins.iter().zip(&chain.joints) {
+                for ((_, o), j) in origins.iter().zip(chain.joints()) {
                     if j.origin.rpy.y.cos() < 0.5 {
                         continue;
                     }
@@ -70,7 +70,7 @@ fn nominal_parameters_give_the_nominal_origins() {
     for (urdf, base, tip) in cases() {
         let chain = Chain::new(&urdf, base, tip).unwrap();
         let x = chain.nominal_params(Vector3::zeros());
-        for ((name, o), j) in chain.origins(x.as_slice()).iter().zip(&chain.joints) {
+        for ((name, o), j) in chain.origins(x.as_slice()).iter().zip(chain.joints()) {
             assert_eq!(name, &j.name);
             assert_eq!(o.xyz, j.origin.xyz);
             assert!(
@@ -92,8 +92,8 @@ fn prismatic_offset_moves_the_origin_along_the_axis() {
     let mut x = chain.nominal_params(Vector3::zeros());
     x[layout.offset(j)] = 0.1;
     let o = chain.origins(x.as_slice())[j].1;
-    let nominal = chain.joints[j].origin;
-    let shift = nominal.isometry().rotation * chain.joints[j].axis.into_inner() * 0.1;
+    let nominal = chain.joints()[j].origin;
+    let shift = nominal.isometry().rotation * chain.joints()[j].axis.into_inner() * 0.1;
     assert!((o.xyz - nominal.xyz - shift).abs().max() < 1e-15);
     assert!((o.rpy - nominal.rpy).abs().max() < 1e-15);
 }

@@ -113,7 +113,7 @@ fn joint_offset_is_confounded_with_the_rotation_about_its_axis() {
     let lay = chain.layout();
     assert_eq!(sel.candidates.len(), 28);
     // dphi.z of every joint is fixed, as exactly ± its joint's offset.
-    for (j, cj) in chain.joints.iter().enumerate() {
+    for (j, cj) in chain.joints().iter().enumerate() {
         let f = sel
             .report
             .fixed

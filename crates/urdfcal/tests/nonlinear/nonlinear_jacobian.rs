@@ -108,11 +108,11 @@ fn world_axis_is_the_joint_axis_of_the_link_frames() {
         let mut f = Vec::new();
         kin.world_from_links(&q, &mut f);
         let child = chain
-            .links
+            .links()
             .iter()
             .position(|l| l.after_joint == Some(j))
             .unwrap();
-        let axis = f[child].rotation * chain.joints[j].axis.into_inner();
+        let axis = f[child].rotation * chain.joints()[j].axis.into_inner();
         assert!((axis - z).norm() < 1e-14);
         assert!((z.norm() - 1.0).abs() < 1e-14);
     }

@@ -48,12 +48,12 @@ fn canonical(
         }
     };
     for j in 0..n {
-        let rpy = so3::rpy_matrix(&chain.joints[j].origin.rpy);
+        let rpy = so3::rpy_matrix(&chain.joints()[j].origin.rpy);
         let (swing, twist) = swing_twist(&get(&p, lay.dphi(j)));
         put(&mut p, lay.dphi(j), swing);
         let rz: Matrix3<f64> = so3::exp(&(Vector3::z() * twist));
         if j + 1 < n {
-            let r1 = so3::rpy_matrix(&chain.joints[j + 1].origin.rpy);
+            let r1 = so3::rpy_matrix(&chain.joints()[j + 1].origin.rpy);
             let t1 = rz * get(&p, lay.origin_xyz(j + 1));
             put(&mut p, lay.origin_xyz(j + 1), t1);
             let d1 = so3::log(&(r1.transpose() * rz * r1 * so3::exp(&get(&p, lay.dphi(j + 1)))));
@@ -77,7 +77,7 @@ fn canonical(
     }
     if untilt_last {
         let j = n - 1;
-        let rpy = so3::rpy_matrix(&chain.joints[j].origin.rpy);
+        let rpy = so3::rpy_matrix(&chain.joints()[j].origin.rpy);
         let tool = get(&p, lay.tool());
         assert!(
             tool.xy().norm() < 1e-12,

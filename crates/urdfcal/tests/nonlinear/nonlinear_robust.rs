@@ -15,7 +15,7 @@ fn huber_and_cauchy_list_and_discount_outliers() {
     let outliers = [3usize, 40, 77, 101, 130, 149];
     for (k, &i) in outliers.iter().enumerate() {
         let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
-        dirty.identify.measured[i] += v3(0.02, -0.01, 0.015) * sign;
+        dirty.identify.measured_mut()[i] += v3(0.02, -0.01, 0.015) * sign;
     }
     let chain = &clean.robot.chain;
     let err = |s: &urdfcal::sim::Simulation, loss: Loss| {
@@ -50,7 +50,7 @@ fn huber_and_cauchy_list_and_discount_outliers() {
                 d.residual_sigmas > 15.0 && d.weight < 0.25,
                 "{loss:?}: {d:?}"
             );
-            assert_eq!(d.line, dirty.identify.lines[d.pose]);
+            assert_eq!(d.line, dirty.identify.lines()[d.pose]);
         }
         println!(
             "{loss:?}: clean {:.3} mm, plain {:.3} mm, robust {:.3} mm",

@@ -37,7 +37,7 @@ fn round_trip(
     let lay = chain.layout();
     let offsets: Vec<String> = (0..chain.dof())
         .filter(|&j| cal.estimated.contains(&lay.offset(j)))
-        .map(|j| chain.joints[j].name.clone())
+        .map(|j| chain.joints()[j].name.clone())
         .collect();
     let (w, name) = worst(&chain, &cal.params, &truth, &cal.estimated);
     assert!(w < 1e-9, "{name}: {w:e}");

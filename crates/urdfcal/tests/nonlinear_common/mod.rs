@@ -93,7 +93,7 @@ pub fn fk_difference(
     (0..n)
         .map(|_| {
             let q: Vec<f64> = chain
-                .joints
+                .joints()
                 .iter()
                 .map(|j| match j.limit {
                     Some(l) if l.upper > l.lower => rng.random_range(l.lower..l.upper),

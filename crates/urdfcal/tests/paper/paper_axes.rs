@@ -62,7 +62,7 @@ fn rot_angle(a: &Rotation3<f64>, b: &Rotation3<f64>) -> f64 {
 
 fn child_link(chain: &Chain, j: usize) -> usize {
     chain
-        .links
+        .links()
         .iter()
         .position(|l| l.after_joint == Some(j))
         .unwrap()
@@ -72,12 +72,12 @@ fn child_link(chain: &Chain, j: usize) -> usize {
 fn world_axis(chain: &Chain, kin: &Kinematics, q: &[f64], j: usize) -> Vector3<f64> {
     let mut frames = Vec::new();
     kin.world_from_links(q, &mut frames);
-    frames[child_link(chain, j)].rotation * chain.joints[j].axis.into_inner()
+    frames[child_link(chain, j)].rotation * chain.joints()[j].axis.into_inner()
 }
 
 fn random_q(chain: &Chain, rng: &mut ChaCha8Rng) -> Vec<f64> {
     chain
-        .joints
+        .joints()
         .iter()
         .map(|j| {
             let l = j.limit.unwrap();
@@ -92,7 +92,7 @@ fn tilted_robot(seed: u64) -> SimRobot {
     let mut r = paper_robot(&Urdf::baxter(), false).unwrap();
     let lay = r.chain.layout();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    for (j, cj) in r.chain.joints.iter().enumerate() {
+    for (j, cj) in r.chain.joints().iter().enumerate() {
         let a = cj.axis.into_inner();
         let v = Vector3::new(
             rng.random_range(-0.01..0.01),
@@ -121,7 +121,7 @@ fn sweeps_elsewhere(chain: &Chain, truth: &Kinematics, seed: u64) -> SweepSet {
     let mut frames: Vec<Isometry3<f64>> = Vec::new();
     let mut sweeps = Vec::new();
     let mut line = 2;
-    for (j, cj) in chain.joints.iter().enumerate() {
+    for (j, cj) in chain.joints().iter().enumerate() {
         let mut q = random_q(chain, &mut rng);
         let l = cj.limit.unwrap();
         let half = 30f64.to_radians();
@@ -170,7 +170,7 @@ fn assert_equivalent(chain: &Chain, est: &DVector<f64>, truth: &DVector<f64>) ->
         let q = random_q(chain, &mut rng);
         ke.world_from_links(&q, &mut fe);
         kt.world_from_links(&q, &mut ft);
-        for (j, cj) in chain.joints.iter().enumerate() {
+        for (j, cj) in chain.joints().iter().enumerate() {
             let c = child_link(chain, j);
             let a = cj.axis.into_inner();
             let (me, mt) = (fe[c].rotation * a, ft[c].rotation * a);
@@ -388,7 +388,7 @@ fn written_rpy_round_trips() {
         assert!(e < 1e-9, "{name}: {e:e}");
         assert!((o.xyz - w.xyz).amax() < 1e-9);
     }
-    let c2 = Chain::new(&reparsed, "base", &chain.tip_link).unwrap();
+    let c2 = Chain::new(&reparsed, "base", &chain.tip_link()).unwrap();
     let lay = chain.layout();
     let tool = cal.params.fixed_rows::<3>(lay.tool()).into_owned();
     let k2 = c2.kinematics(c2.nominal_params(tool).as_slice());

@@ -67,7 +67,7 @@ fn table3_truth_differs_only_in_identifiable_parameters() {
 fn noise_free_lsq_and_statistical_kf_recover_all_17_parameters() {
     let sim = table3(0.0, 3);
     assert!(
-        sim.identify.sigma.is_none(),
+        sim.identify.sigma().is_none(),
         "noise-free poses carry no sigma column"
     );
     let reg = Registry::new(&sim.robot.chain);

@@ -32,7 +32,7 @@ fn paper_chain() -> Chain {
 /// Uniform joint vectors within the limits ([-π, π] without limits).
 fn random_q(chain: &Chain, rng: &mut ChaCha8Rng) -> Vec<f64> {
     chain
-        .joints
+        .joints()
         .iter()
         .map(|j| match (j.limit, j.continuous) {
             (Some(l), false) if l.upper > l.lower => rng.random_range(l.lower..l.upper),
@@ -132,7 +132,7 @@ fn test_robot_fixes_largest_component_and_says_so() {
     let chain = test_robot();
     let s = paper_scheme(&chain);
     assert_eq!(s.rows.len(), 6);
-    for (row, cj) in s.rows.iter().zip(&chain.joints) {
+    for (row, cj) in s.rows.iter().zip(chain.joints()) {
         // Independent: the axis in the parent frame from the URDF rpy.
         let v = rotation_from_rpy(&cj.origin.rpy) * cj.axis.into_inner();
         for k in 0..3 {
@@ -158,7 +158,7 @@ fn test_robot_fixes_largest_component_and_says_so() {
     );
     // j3 is prismatic: its whole origin is fixed (it is redundant with j4's in all three
     // directions); the five revolute joints fix one coordinate each.
-    for (row, cj) in s.rows.iter().zip(&chain.joints) {
+    for (row, cj) in s.rows.iter().zip(chain.joints()) {
         assert_eq!(row.prismatic, cj.motion == Motion::Prismatic);
         assert_eq!(
             row.free.len(),
@@ -181,7 +181,7 @@ fn slide(
     compensate: bool,
 ) -> DVector<f64> {
     let lay = chain.layout();
-    let cj = &chain.joints[i];
+    let cj = &chain.joints()[i];
     let a = cj.axis.into_inner();
     let mut p = params.clone();
     let along = rotation_from_rpy(&cj.origin.rpy) * a * delta;
@@ -192,10 +192,10 @@ fn slide(
         let (slot, rot) = if i + 1 < chain.dof() {
             (
                 lay.origin_xyz(i + 1),
-                chain.joints[i + 1].prev_from_parent.rotation,
+                chain.joints()[i + 1].prev_from_parent.rotation,
             )
         } else {
-            (lay.tool(), chain.last_from_tip.rotation)
+            (lay.tool(), chain.last_from_tip().rotation)
         };
         let back: Vector3<f64> = rot.inverse() * a * delta;
         for k in 0..3 {
@@ -223,8 +223,8 @@ fn sliding_an_origin_along_its_axis_is_invisible() {
                 assert!(
                     d < 1e-12,
                     "{} joint {}: moved tool by {d}",
-                    chain.tip_link,
-                    chain.joints[i].name
+                    chain.tip_link(),
+                    chain.joints()[i].name
                 );
                 if i + 1 < chain.dof() {
                     // Every frame after the next joint's origin is unchanged too.
@@ -240,7 +240,7 @@ fn sliding_an_origin_along_its_axis_is_invisible() {
             assert!(
                 worst_uncompensated > 0.04,
                 "{}: {worst_uncompensated}",
-                chain.joints[i].name
+                chain.joints()[i].name
             );
         }
     }
@@ -286,7 +286,7 @@ fn test_robot_identifiable_columns_have_full_rank() {
     let sv = relative_singular_values(&h);
     let n = s.identifiable.len();
     let prismatic: Vec<&str> = chain
-        .joints
+        .joints()
         .iter()
         .filter(|j| j.motion == Motion::Prismatic)
         .map(|j| j.name.as_str())

@@ -17,13 +17,13 @@ fn embedded_baxter_parses_with_the_source_numbers() {
     // Written as in the source (1.57079632679, not pi/2): the golden data depend on it.
     assert_eq!(s1.origin.rpy.x, -1.57079632679);
     assert_eq!(s1.origin.xyz.z, 0.27035);
-    let text = &b.source[s1.origin_loc.rpy_value.clone().unwrap()];
+    let text = &b.source()[s1.origin_loc.rpy_value().clone().unwrap()];
     assert_eq!(text, "-1.57079632679 0 0");
     let mount = b.joint("left_torso_arm_mount").unwrap();
     assert_eq!(mount.kind, JointKind::Fixed);
     assert_eq!(mount.origin.rpy.z, 0.7854);
     let lim = b.joint("left_e1").unwrap().limit.unwrap();
     assert_eq!((lim.lower, lim.upper), (-0.05, 2.618));
-    assert!(b.source.contains("example-robot-data"));
-    assert!(!b.source.contains("<mesh"));
+    assert!(b.source().contains("example-robot-data"));
+    assert!(!b.source().contains("<mesh"));
 }

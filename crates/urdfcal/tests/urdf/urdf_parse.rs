@@ -40,7 +40,7 @@ fn realistic_file_reads_every_link_and_joint_in_order() {
     let (text, urdf) = realistic();
     assert_eq!(urdf.name, "test_arm");
     assert_eq!(urdf.file_name, "realistic.urdf");
-    assert_eq!(urdf.source, text);
+    assert_eq!(urdf.source(), text);
     let links: Vec<&str> = urdf.links.iter().map(|l| l.name.as_str()).collect();
     assert_eq!(
         links,
@@ -238,31 +238,31 @@ fn numbers_in_every_form_ros_accepts() {
 fn element_locations_are_line_col_and_byte_range() {
     let (text, urdf) = realistic();
     for link in &urdf.links {
-        let s = &text[link.loc.bytes.clone()];
+        let s = &text[link.loc.bytes().clone()];
         assert!(s.starts_with("<link"), "{s}");
         assert!(s.ends_with("/>") || s.ends_with("</link>"), "{s}");
         assert!(s.contains(&link.name));
         assert_eq!(
-            (link.loc.line, link.loc.col),
-            line_col(&text, link.loc.bytes.start)
+            (link.loc.line(), link.loc.col()),
+            line_col(&text, link.loc.bytes().start)
         );
     }
     for joint in &urdf.joints {
-        let s = &text[joint.loc.bytes.clone()];
+        let s = &text[joint.loc.bytes().clone()];
         assert!(s.starts_with("<joint") && s.ends_with("</joint>"), "{s}");
         assert_eq!(
-            (joint.loc.line, joint.loc.col),
-            line_col(&text, joint.loc.bytes.start)
+            (joint.loc.line(), joint.loc.col()),
+            line_col(&text, joint.loc.bytes().start)
         );
     }
     // Hand-checked against the fixture.
     let world = &urdf.link("world").unwrap().loc;
-    assert_eq!((world.line, world.col), (12, 3));
-    assert_eq!(&text[world.bytes.clone()], r#"<link name="world"/>"#);
+    assert_eq!((world.line(), world.col()), (12, 3));
+    assert_eq!(&text[world.bytes().clone()], r#"<link name="world"/>"#);
     let wrist = &urdf.joint("wrist").unwrap().loc;
-    assert_eq!((wrist.line, wrist.col), (85, 3));
+    assert_eq!((wrist.line(), wrist.col()), (85, 3));
     assert_eq!(
-        wrist.bytes.start,
+        wrist.bytes().start,
         find(&text, "<joint\n      name=\"wrist\"")
     );
 }
@@ -340,27 +340,27 @@ fn origin_loc_ranges_are_exact() {
         let j = urdf.joint(case.joint).unwrap();
         let loc = &j.origin_loc;
         let slice = |r: &Option<std::ops::Range<usize>>| r.clone().map(|r| &text[r]);
-        assert_eq!(slice(&loc.xyz_value), case.xyz, "{}", case.joint);
-        assert_eq!(slice(&loc.rpy_value), case.rpy, "{}", case.joint);
-        let first = loc.first_child.unwrap();
+        assert_eq!(slice(&loc.xyz_value()), case.xyz, "{}", case.joint);
+        assert_eq!(slice(&loc.rpy_value()), case.rpy, "{}", case.joint);
+        let first = loc.first_child().unwrap();
         assert!(
             text[first..].starts_with(case.first_child),
             "{}",
             case.joint
         );
         // first_child lies inside the joint element, after its start tag.
-        assert!(j.loc.bytes.start < first && first < j.loc.bytes.end);
-        match &loc.element {
+        assert!(j.loc.bytes().start < first && first < j.loc.bytes().end);
+        match &loc.element() {
             None => {
                 assert!(case.xyz.is_none() && case.rpy.is_none());
-                assert_eq!(loc.after_tag_name, None);
+                assert_eq!(loc.after_tag_name(), None);
             }
             Some(e) => {
                 let element = &text[e.clone()];
                 assert!(element.starts_with("<origin"), "{element}");
                 assert!(element.ends_with("/>") || element.ends_with("</origin>"));
-                assert_eq!(&text[e.start..loc.after_tag_name.unwrap()], "<origin");
-                for r in [&loc.xyz_value, &loc.rpy_value].into_iter().flatten() {
+                assert_eq!(&text[e.start..loc.after_tag_name().unwrap()], "<origin");
+                for r in [&loc.xyz_value(), &loc.rpy_value()].into_iter().flatten() {
                     assert!(e.start < r.start && r.end < e.end);
                 }
             }
@@ -368,10 +368,10 @@ fn origin_loc_ranges_are_exact() {
     }
     // Multi-line tag: the insertion point is just before the line break.
     let wrist = &urdf.joint("wrist").unwrap().origin_loc;
-    assert_eq!(&text[wrist.after_tag_name.unwrap()..][..1], "\n");
+    assert_eq!(&text[wrist.after_tag_name().unwrap()..][..1], "\n");
     // <origin ...></origin>
     let slider = &urdf.joint("slider").unwrap().origin_loc;
-    assert!(text[slider.element.clone().unwrap()].ends_with("\"></origin>"));
+    assert!(text[slider.element().clone().unwrap()].ends_with("\"></origin>"));
 }
 
 /// What the writer does with `OriginLoc`: replace values, insert missing attributes and
@@ -389,17 +389,17 @@ fn splicing_at_origin_loc_gives_the_new_origins() {
     for (k, j) in urdf.joints.iter().enumerate() {
         let o = new_origin(k);
         let loc = &j.origin_loc;
-        match loc.element {
+        match loc.element() {
             None => {
-                let at = loc.first_child.unwrap();
+                let at = loc.first_child().unwrap();
                 let s = format!("<origin xyz=\"{}\" rpy=\"{}\"/>", fmt(&o.xyz), fmt(&o.rpy));
                 edits.push((at..at, s));
             }
             Some(_) => {
-                let after = loc.after_tag_name.unwrap();
+                let after = loc.after_tag_name().unwrap();
                 for (value, v, name) in [
-                    (&loc.xyz_value, &o.xyz, "xyz"),
-                    (&loc.rpy_value, &o.rpy, "rpy"),
+                    (&loc.xyz_value(), &o.xyz, "xyz"),
+                    (&loc.rpy_value(), &o.rpy, "rpy"),
                 ] {
                     match value {
                         Some(r) => edits.push((r.clone(), fmt(v))),
@@ -439,8 +439,8 @@ fn crlf_bom_doctype_and_default_namespace_are_tolerated() {
     let urdf = Urdf::parse(text, "t.urdf").unwrap_or_else(|e| panic!("{e}"));
     let j = &urdf.joints[0];
     assert_eq!(j.origin.xyz, Vector3::new(1.0, 2.0, 3.0));
-    assert_eq!((j.loc.line, j.loc.col), (6, 3));
-    assert_eq!(&text[j.origin_loc.xyz_value.clone().unwrap()], "1 2 3");
+    assert_eq!((j.loc.line(), j.loc.col()), (6, 3));
+    assert_eq!(&text[j.origin_loc.xyz_value().clone().unwrap()], "1 2 3");
 }
 
 #[test]
@@ -552,11 +552,11 @@ proptest! {
         let urdf = Urdf::parse(&text, "t.urdf").map_err(|e| TestCaseError::fail(e.to_string()))?;
         let j = &urdf.joints[0];
         let loc = &j.origin_loc;
-        prop_assert_eq!(loc.element.clone(), Some(element_start..element_end));
-        prop_assert_eq!(loc.after_tag_name, Some(after_tag_name));
-        prop_assert_eq!(loc.first_child, Some(find(&text, "<parent")));
-        prop_assert_eq!(loc.xyz_value.clone(), ranges[0].clone());
-        prop_assert_eq!(loc.rpy_value.clone(), ranges[1].clone());
+        prop_assert_eq!(loc.element().clone(), Some(element_start..element_end));
+        prop_assert_eq!(loc.after_tag_name(), Some(after_tag_name));
+        prop_assert_eq!(loc.first_child(), Some(find(&text, "<parent")));
+        prop_assert_eq!(loc.xyz_value().clone(), ranges[0].clone());
+        prop_assert_eq!(loc.rpy_value().clone(), ranges[1].clone());
         prop_assert_eq!(j.origin.xyz, Vector3::from(s.xyz.unwrap_or([0.0; 3])));
         prop_assert_eq!(j.origin.rpy, Vector3::from(s.rpy.unwrap_or([0.0; 3])));
     }

@@ -87,19 +87,19 @@ fn edited_regions(
         if !xyz_changed && !rpy_changed {
             continue;
         }
-        if lb.element.is_none() {
-            let at = lb.first_child.unwrap();
+        if lb.element().is_none() {
+            let at = lb.first_child().unwrap();
             rb.push(at..at);
-            let el = la.element.clone().unwrap();
-            let rest = &after.source[el.end..];
+            let el = la.element().clone().unwrap();
+            let rest = &after.source()[el.end..];
             let ws = rest.len() - rest.trim_start_matches([' ', '\t', '\r', '\n']).len();
             let ws = if rest[..ws].contains('\n') { ws } else { 0 };
             ra.push(el.start..el.end + ws);
             continue;
         }
         for (ch, vb, va) in [
-            (xyz_changed, &lb.xyz_value, &la.xyz_value),
-            (rpy_changed, &lb.rpy_value, &la.rpy_value),
+            (xyz_changed, &lb.xyz_value(), &la.xyz_value()),
+            (rpy_changed, &lb.rpy_value(), &la.rpy_value()),
         ] {
             if !ch {
                 continue;
@@ -111,10 +111,10 @@ fn edited_regions(
                     ra.push(va);
                 }
                 None => {
-                    let at = lb.after_tag_name.unwrap();
+                    let at = lb.after_tag_name().unwrap();
                     rb.push(at..at);
-                    let start = la.after_tag_name.unwrap();
-                    assert!(after.source[start..va.start].starts_with(' '));
+                    let start = la.after_tag_name().unwrap();
+                    assert!(after.source()[start..va.start].starts_with(' '));
                     ra.push(start..va.end + 1);
                 }
             }
@@ -177,12 +177,12 @@ fn origin_lines(u: &Urdf, joints: &[&str]) -> Vec<usize> {
     for name in joints {
         let loc = &u.joint(name).unwrap().origin_loc;
         // Without an element: the line where one would be inserted.
-        let el = loc.element.clone().unwrap_or_else(|| {
-            let at = loc.first_child.unwrap();
+        let el = loc.element().clone().unwrap_or_else(|| {
+            let at = loc.first_child().unwrap();
             at..at
         });
-        let first = u.source[..el.start].matches('\n').count();
-        let last = u.source[..el.end].matches('\n').count();
+        let first = u.source()[..el.start].matches('\n').count();
+        let last = u.source()[..el.end].matches('\n').count();
         lines.extend(first..=last);
     }
     lines
@@ -217,20 +217,20 @@ fn check_patch(before: &Urdf, edits: &[OriginEdit], out: &str) -> (usize, usize)
     // (b) Bytes outside the edited values are identical.
     let (rb, ra) = edited_regions(before, &after, edits);
     assert_eq!(
-        cut(&before.source, &rb),
+        cut(&before.source(), &rb),
         cut(out, &ra),
         "text outside the edits differs"
     );
     // (b) Line diff only on the edited origins' lines.
     let names: Vec<&str> = edits.iter().map(|e| e.joint.as_str()).collect();
-    let (removed, added) = line_diff(&before.source, out);
+    let (removed, added) = line_diff(&before.source(), out);
     let (lb, la) = (origin_lines(before, &names), origin_lines(&after, &names));
     for i in &removed {
         assert!(
             lb.contains(i),
             "line {} removed: {:?}",
             i + 1,
-            before.source.lines().nth(*i)
+            before.source().lines().nth(*i)
         );
     }
     for i in &added {
@@ -249,14 +249,14 @@ fn check_patch(before: &Urdf, edits: &[OriginEdit], out: &str) -> (usize, usize)
         );
         for (vb, va, old, new) in [
             (
-                &jb.origin_loc.xyz_value,
-                &ja.origin_loc.xyz_value,
+                &jb.origin_loc.xyz_value(),
+                &ja.origin_loc.xyz_value(),
                 jb.origin.xyz,
                 e.origin.xyz,
             ),
             (
-                &jb.origin_loc.rpy_value,
-                &ja.origin_loc.rpy_value,
+                &jb.origin_loc.rpy_value(),
+                &ja.origin_loc.rpy_value(),
                 jb.origin.rpy,
                 e.origin.rpy,
             ),
@@ -264,7 +264,7 @@ fn check_patch(before: &Urdf, edits: &[OriginEdit], out: &str) -> (usize, usize)
             let Some(va) = va else { continue };
             let ta: Vec<&str> = out[va.clone()].split_whitespace().collect();
             let tb: Vec<&str> = match vb {
-                Some(vb) => before.source[vb.clone()].split_whitespace().collect(),
+                Some(vb) => before.source()[vb.clone()].split_whitespace().collect(),
                 None => vec!["0"; 3],
             };
             for i in 0..3 {
@@ -319,14 +319,14 @@ fn golden_edits_on_crlf_text_keep_crlf() {
 #[test]
 fn no_edits_or_current_values_are_byte_identical() {
     let u = fixture();
-    assert_eq!(patch(&u, &[]).unwrap(), u.source);
+    assert_eq!(patch(&u, &[]).unwrap(), u.source());
     let same: Vec<_> = u.joints.iter().map(|j| edit(&j.name, j.origin)).collect();
-    assert_eq!(patch(&u, &same).unwrap(), u.source);
+    assert_eq!(patch(&u, &same).unwrap(), u.source());
     // The same via an empty corrections file and one that repeats the values.
     let c: Corrections = serde_json::from_str(r#"{"origins": {}}"#).unwrap();
-    assert_eq!(patch(&u, &c.edits(&u).unwrap()).unwrap(), u.source);
+    assert_eq!(patch(&u, &c.edits(&u).unwrap()).unwrap(), u.source());
     let c = Corrections::from_edits(&same);
-    assert_eq!(patch(&u, &c.edits(&u).unwrap()).unwrap(), u.source);
+    assert_eq!(patch(&u, &c.edits(&u).unwrap()).unwrap(), u.source());
 }
 
 #[test]
@@ -344,7 +344,7 @@ fn changing_all_joint_origins_changes_only_origin_lines() {
             edit(&j.name, o)
         })
         .collect();
-    for text in [u.source.clone(), u.source.replace('\n', "\r\n")] {
+    for text in [u.source().to_string(), u.source().replace('\n', "\r\n")] {
         let u = Urdf::parse(&text, "all.urdf").unwrap();
         let out = patch(&u, &edits).unwrap();
         let (removed, added) = check_patch(&u, &edits, &out);
@@ -380,7 +380,7 @@ fn gimbal_lock_rpy_is_written_nearest_the_original() {
             .joint(name)
             .unwrap()
             .origin_loc
-            .rpy_value
+            .rpy_value()
             .clone()
             .unwrap();
         out[r].to_string()
@@ -407,7 +407,7 @@ fn corrections_file_applies_like_edits() {
     let c: Corrections = serde_json::from_str(json).unwrap();
     let out = patch(&u, &c.edits(&u).unwrap()).unwrap();
     let expected = u
-        .source
+        .source()
         .replace(
             "<origin xyz=\"0.102 0 0\"/>",
             "<origin rpy=\"0.001 -0.002 0\" xyz=\"0.102 0 0\"/>",
@@ -416,7 +416,7 @@ fn corrections_file_applies_like_edits() {
             "continuous\">\n    <axis",
             "continuous\">\n    <origin xyz=\"0 0 0.0001\" rpy=\"0 0 0\"/>\n    <axis",
         );
-    assert_ne!(expected, u.source);
+    assert_ne!(expected, u.source());
     assert_eq!(out, expected);
     let bad: Corrections = serde_json::from_str(r#"{"origins": {"w3": {}}}"#).unwrap();
     let err = bad.edits(&u).unwrap_err().to_string();
@@ -447,5 +447,5 @@ fn write_atomic_then_reparse() {
     std::fs::write(&path, "stale").unwrap();
     urdfcal::urdf::write_atomic(&path, out.as_bytes()).unwrap();
     let back = Urdf::from_file(&path).unwrap();
-    assert_eq!(back.source, data("write_fixture.expected.urdf"));
+    assert_eq!(back.source(), data("write_fixture.expected.urdf"));
 }
