@@ -173,7 +173,7 @@ pub fn run(a: Args) -> CliResult {
         .map(|p| PoseSet::from_path(p, &names))
         .transpose()?;
     if let Some(p) = &poses {
-        note_ignored(&p.file(), &p.ignored_columns());
+        note_ignored(p.file(), p.ignored_columns());
     }
     if method.needs_poses() && poses.is_none() {
         return Err(CliError::with_hint(

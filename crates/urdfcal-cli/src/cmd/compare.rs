@@ -36,7 +36,7 @@ pub fn run(a: Args) -> CliResult {
     let chain = &r.chain;
     let names = chain.joint_names();
     let poses = PoseSet::from_path(&a.poses, &names)?;
-    note_ignored(&poses.file(), &poses.ignored_columns());
+    note_ignored(poses.file(), poses.ignored_columns());
     let validate = PoseSet::from_path(&a.validate, &names)?;
     let sweeps = a
         .sweeps

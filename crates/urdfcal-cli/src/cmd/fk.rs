@@ -27,7 +27,7 @@ pub fn run(a: Args) -> CliResult {
     let f = std::fs::File::open(&a.joints)
         .map_err(|e| CliError::input(format!("{file}: cannot open: {e}")))?;
     let set = PoseSet::read_joints(std::io::BufReader::new(f), &file, &names)?;
-    note_ignored(&file, &set.ignored_columns());
+    note_ignored(&file, set.ignored_columns());
     let kin = r
         .chain
         .kinematics(r.chain.nominal_params(a.tool.point()).as_slice());

@@ -60,7 +60,7 @@ pub fn run(a: Args) -> CliResult {
     }
     let names = chain.joint_names();
     let poses = PoseSet::from_path(&a.poses, &names)?;
-    note_ignored(&poses.file(), &poses.ignored_columns());
+    note_ignored(poses.file(), poses.ignored_columns());
     let kin = chain.kinematics(params.as_slice());
     let errs = PoseErrors::of(&kin, &poses);
     let sum = errs.summary();

@@ -53,7 +53,7 @@ fn writes_six_files_that_match_the_library() {
         // identify.csv re-reads with its sigma and truth columns, every digit kept.
         let id = PoseSet::from_path(&sim.path("identify.csv"), &names).unwrap();
         assert_eq!(id.len(), 150);
-        assert_eq!(id.sigma().as_deref(), Some(&[1e-3; 150][..]));
+        assert_eq!(id.sigma(), Some(&[1e-3; 150][..]));
         assert_eq!(id.q(), mem.identify.q());
         assert_eq!(id.measured(), mem.identify.measured());
         assert_eq!(id.truth(), mem.identify.truth());

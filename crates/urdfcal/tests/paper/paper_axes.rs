@@ -388,7 +388,7 @@ fn written_rpy_round_trips() {
         assert!(e < 1e-9, "{name}: {e:e}");
         assert!((o.xyz - w.xyz).amax() < 1e-9);
     }
-    let c2 = Chain::new(&reparsed, "base", &chain.tip_link()).unwrap();
+    let c2 = Chain::new(&reparsed, "base", chain.tip_link()).unwrap();
     let lay = chain.layout();
     let tool = cal.params.fixed_rows::<3>(lay.tool()).into_owned();
     let k2 = c2.kinematics(c2.nominal_params(tool).as_slice());

@@ -217,13 +217,13 @@ fn check_patch(before: &Urdf, edits: &[OriginEdit], out: &str) -> (usize, usize)
     // (b) Bytes outside the edited values are identical.
     let (rb, ra) = edited_regions(before, &after, edits);
     assert_eq!(
-        cut(&before.source(), &rb),
+        cut(before.source(), &rb),
         cut(out, &ra),
         "text outside the edits differs"
     );
     // (b) Line diff only on the edited origins' lines.
     let names: Vec<&str> = edits.iter().map(|e| e.joint.as_str()).collect();
-    let (removed, added) = line_diff(&before.source(), out);
+    let (removed, added) = line_diff(before.source(), out);
     let (lb, la) = (origin_lines(before, &names), origin_lines(&after, &names));
     for i in &removed {
         assert!(
