@@ -292,61 +292,337 @@ fn chain_error(urdf: &Urdf, base: &str, e: urdfcal::model::ChainError) -> CliErr
     }
 }
 
-/// Writes `contents` to `path` atomically, refusing to overwrite `input` unless
-/// `in_place`, in which case the original is kept as `<path>.bak` (for commands that
-/// offer `--in-place`; see [`write_derived`] for the others).
-pub fn write_output(
-    path: &Path,
-    contents: &[u8],
-    input: Option<&Path>,
-    in_place: bool,
-) -> CliResult {
-    if let Some(input) = input {
-        if same_file(path, input) {
-            if !in_place {
-                return Err(CliError::with_hint(
-                    format!("refusing to overwrite the input file {}", input.display()),
-                    "write to another file with --out, or pass --in-place (the original is kept as .bak)",
-                ));
+/// The files a command reads and writes, by flag, checked once at the start of the
+/// command, before any work ([`Files::check`]): no output may name an input or another
+/// output. Two paths name the same file after resolving symbolic links and `..`, and
+/// through a hard link too (same device and inode on unix).
+#[derive(Default)]
+pub struct Files {
+    inputs: Vec<(&'static str, PathBuf)>,
+    outputs: Vec<(&'static str, PathBuf)>,
+    in_place: Option<InPlace>,
+}
+
+/// An output that may name its input: the commands with `--in-place`.
+struct InPlace {
+    output: &'static str,
+    input: &'static str,
+    allowed: bool,
+}
+
+/// What [`Files::check`] found: which output, if any, edits its input in place.
+pub struct Checked {
+    in_place: Option<&'static str>,
+}
+
+impl Checked {
+    /// Whether the output of flag `output` is its input, edited with `--in-place`.
+    pub fn is_in_place(&self, output: &str) -> bool {
+        self.in_place == Some(output)
+    }
+}
+
+impl Files {
+    pub fn new() -> Files {
+        Files::default()
+    }
+
+    /// A file read through `flag` (nothing when the flag was not given).
+    pub fn input(mut self, flag: &'static str, path: Option<&Path>) -> Files {
+        if let Some(p) = path {
+            self.inputs.push((flag, p.to_path_buf()));
+        }
+        self
+    }
+
+    /// A file written through `flag` (nothing when the flag was not given).
+    pub fn output(mut self, flag: &'static str, path: Option<&Path>) -> Files {
+        if let Some(p) = path {
+            self.outputs.push((flag, p.to_path_buf()));
+        }
+        self
+    }
+
+    /// `output` may name the same file as `input` when `allowed` (`--in-place` given).
+    pub fn in_place(mut self, output: &'static str, input: &'static str, allowed: bool) -> Files {
+        self.in_place = Some(InPlace {
+            output,
+            input,
+            allowed,
+        });
+        self
+    }
+
+    /// Refuses (exit 2, naming both flags) an output that names an input or an earlier
+    /// output, except the in-place output over its input when `--in-place` was given.
+    pub fn check(&self) -> CliResult<Checked> {
+        let mut in_place = None;
+        for (k, (out_flag, out)) in self.outputs.iter().enumerate() {
+            for (in_flag, input) in &self.inputs {
+                if !same_file(out, input) {
+                    continue;
+                }
+                let message = format!(
+                    "{out_flag} and {in_flag} name the same file {}",
+                    input.display()
+                );
+                match &self.in_place {
+                    Some(ip) if ip.output == *out_flag && ip.input == *in_flag => {
+                        if ip.allowed {
+                            in_place = Some(*out_flag);
+                            continue;
+                        }
+                        return Err(CliError::with_hint(
+                            message,
+                            format!(
+                                "refusing to overwrite the input: give {out_flag} another file, \
+                                 or pass --in-place to edit it (keeping the original as {0}.bak, \
+                                 or {0}.bak.1, ... when taken)",
+                                file_name(input)
+                            ),
+                        ));
+                    }
+                    _ => {
+                        return Err(CliError::with_hint(
+                            message,
+                            format!(
+                                "refusing to overwrite the input given with {in_flag}: \
+                                 give {out_flag} another file"
+                            ),
+                        ))
+                    }
+                }
             }
-            let mut bak = path.as_os_str().to_owned();
-            bak.push(".bak");
-            let bak = PathBuf::from(bak);
-            std::fs::copy(path, &bak).map_err(|e| {
-                CliError::input(format!(
-                    "{}: cannot keep the original as {}: {e}",
-                    path.display(),
-                    bak.display()
-                ))
-            })?;
+            for (other_flag, other) in &self.outputs[..k] {
+                if same_file(out, other) {
+                    return Err(CliError::with_hint(
+                        format!(
+                            "{out_flag} and {other_flag} name the same file {}",
+                            out.display()
+                        ),
+                        format!("give {out_flag} and {other_flag} different files"),
+                    ));
+                }
+            }
+        }
+        Ok(Checked { in_place })
+    }
+}
+
+fn file_name(p: &Path) -> String {
+    p.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| p.display().to_string())
+}
+
+/// Whether two paths name the same file: the same device and inode on unix when both
+/// exist (symbolic links, `..` and hard links), else the same path once symbolic links
+/// and `..` are resolved as far as the path exists.
+fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+            return ma.dev() == mb.dev() && ma.ino() == mb.ino();
         }
     }
-    write_atomic(path, contents)
-}
-
-/// Writes `contents` (computed from `input`) to `path` atomically, refusing to
-/// overwrite `input`: for commands without `--in-place`.
-pub fn write_derived(path: &Path, contents: &[u8], input: &Path) -> CliResult {
-    if same_file(path, input) {
-        return Err(CliError::with_hint(
-            format!("refusing to overwrite the input file {}", input.display()),
-            "write the output to another file with --out",
-        ));
-    }
-    write_atomic(path, contents)
-}
-
-/// Whether two paths name the same existing file (after resolving links and `..`).
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        (Ok(a), Ok(b)) => a == b,
+    match (resolve(a), resolve(b)) {
+        (Some(a), Some(b)) => a == b,
         _ => false,
     }
 }
 
-fn write_atomic(path: &Path, contents: &[u8]) -> CliResult {
-    urdfcal::urdf::write::write_atomic(path, contents)
-        .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))
+/// `p` made absolute: its longest existing ancestor canonicalised (links resolved),
+/// the rest with `.` and `..` applied lexically.
+fn resolve(p: &Path) -> Option<PathBuf> {
+    let abs = std::env::current_dir().ok()?.join(p);
+    for ancestor in abs.ancestors() {
+        let Ok(mut base) = std::fs::canonicalize(ancestor) else {
+            continue;
+        };
+        let rest = abs.strip_prefix(ancestor).ok()?;
+        for c in rest.components() {
+            match c {
+                std::path::Component::ParentDir => {
+                    base.pop();
+                }
+                std::path::Component::Normal(n) => base.push(n),
+                _ => {}
+            }
+        }
+        return Some(base);
+    }
+    None
+}
+
+/// A file to write with [`write_all`].
+pub struct Output<'a> {
+    pub path: &'a Path,
+    pub bytes: &'a [u8],
+    /// The file is the command's input, edited with `--in-place` ([`Checked::is_in_place`]):
+    /// a symbolic link is followed (its target is edited) and the original is kept as
+    /// `F.bak`, or `F.bak.1`, `F.bak.2`, ... when those exist.
+    pub in_place: bool,
+}
+
+/// Writes every output or none: each to a temporary file in its target's folder
+/// (flushed to disk), then the in-place backups, then the renames in order. On any
+/// error the temporary files (and the backups, if nothing was renamed) are removed.
+pub fn write_all(outputs: &[Output]) -> CliResult {
+    let mut staging = Staging::default();
+    for o in outputs {
+        staging.stage(o)?;
+    }
+    staging.back_up()?;
+    staging.commit()?;
+    for b in &staging.backups {
+        eprintln!("note: the original is kept as {}", b.display());
+    }
+    Ok(())
+}
+
+/// The files of a [`write_all`] under way; dropping it removes what is left over.
+#[derive(Default)]
+struct Staging {
+    files: Vec<Staged>,
+    backups: Vec<PathBuf>,
+    renamed: usize,
+}
+
+struct Staged {
+    /// As the user wrote it, for messages.
+    path: PathBuf,
+    /// Where the file goes (an in-place output's link resolved).
+    dest: PathBuf,
+    /// The temporary file, until it is renamed.
+    tmp: Option<PathBuf>,
+    in_place: bool,
+}
+
+fn cannot_write(path: &Path, e: impl std::fmt::Display) -> CliError {
+    CliError::input(format!("{}: cannot write: {e}", path.display()))
+}
+
+impl Staging {
+    fn stage(&mut self, o: &Output) -> CliResult {
+        let dest = if o.in_place {
+            std::fs::canonicalize(o.path).map_err(|e| cannot_write(o.path, e))?
+        } else {
+            o.path.to_path_buf()
+        };
+        if dest.is_dir() {
+            return Err(cannot_write(o.path, "is a folder; give a file name"));
+        }
+        let name = dest
+            .file_name()
+            .ok_or_else(|| cannot_write(o.path, "not a file path"))?
+            .to_string_lossy()
+            .into_owned();
+        let dir = match dest.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let (tmp, mut file) =
+            create_new(|n| dir.join(format!(".{name}.{}.{n}.tmp", std::process::id())))
+                .map_err(|e| cannot_write(o.path, e))?;
+        self.files.push(Staged {
+            path: o.path.to_path_buf(),
+            dest: dest.clone(),
+            tmp: Some(tmp),
+            in_place: o.in_place,
+        });
+        use std::io::Write;
+        (|| {
+            file.write_all(o.bytes)?;
+            if let Ok(meta) = std::fs::metadata(&dest) {
+                file.set_permissions(meta.permissions())?;
+            }
+            file.sync_all()
+        })()
+        .map_err(|e| cannot_write(o.path, e))
+    }
+
+    /// Copies each in-place target to the first free `F.bak`, `F.bak.1`, ...
+    fn back_up(&mut self) -> CliResult {
+        for f in self.files.iter().filter(|f| f.in_place) {
+            let mut bak = f.dest.as_os_str().to_owned();
+            bak.push(".bak");
+            let bak = PathBuf::from(bak);
+            let fail = |e: &dyn std::fmt::Display| {
+                CliError::input(format!(
+                    "{}: cannot keep the original as {}: {e}",
+                    f.path.display(),
+                    bak.display()
+                ))
+            };
+            let (bak_path, mut file) = create_new(|n| {
+                if n == 0 {
+                    bak.clone()
+                } else {
+                    PathBuf::from(format!("{}.{n}", bak.display()))
+                }
+            })
+            .map_err(|e| fail(&e))?;
+            self.backups.push(bak_path);
+            (|| {
+                let mut src = std::fs::File::open(&f.dest)?;
+                std::io::copy(&mut src, &mut file)?;
+                file.set_permissions(src.metadata()?.permissions())?;
+                file.sync_all()
+            })()
+            .map_err(|e| fail(&e))?;
+        }
+        Ok(())
+    }
+
+    fn commit(&mut self) -> CliResult {
+        for f in &mut self.files {
+            let tmp = f.tmp.as_ref().expect("staged");
+            std::fs::rename(tmp, &f.dest).map_err(|e| cannot_write(&f.path, e))?;
+            f.tmp = None;
+            self.renamed += 1;
+            // Make the rename durable (best effort: not every platform opens a folder).
+            if let Some(d) = f.dest.parent().filter(|d| !d.as_os_str().is_empty()) {
+                if let Ok(d) = std::fs::File::open(d) {
+                    let _ = d.sync_all();
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        for f in &self.files {
+            if let Some(t) = &f.tmp {
+                let _ = std::fs::remove_file(t);
+            }
+        }
+        if self.renamed == 0 {
+            for b in &self.backups {
+                let _ = std::fs::remove_file(b);
+            }
+        }
+    }
+}
+
+/// Creates the first of `name(0)`, `name(1)`, ... that does not exist yet (never
+/// opening an existing file).
+fn create_new(name: impl Fn(u32) -> PathBuf) -> std::io::Result<(PathBuf, std::fs::File)> {
+    for n in 0..10_000u32 {
+        let p = name(n);
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&p)
+        {
+            Ok(f) => return Ok((p, f)),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+            Err(e) => return Err(e),
+        }
+    }
+    Err(std::io::Error::other("no free file name"))
 }
 
 /// Reports ignored CSV columns once on stderr.

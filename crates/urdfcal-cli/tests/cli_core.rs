@@ -1,6 +1,7 @@
-//! End-to-end tests of `urdfcal info`, `fk` and `apply`: the built binary is run on
-//! the embedded Baxter, `robots/baxter.urdf` and the library's test robot, and its exit
-//! code, stdout, stderr and output files are checked.
+//! End-to-end tests of `urdfcal info`, `fk` and `apply`, and of every command's outputs
+//! (never over an input, `--in-place` backups, all or nothing): the built binary is run
+//! on the embedded Baxter, `robots/baxter.urdf`, the library's test robot and simulated
+//! data, and its exit code, stdout, stderr and output files are checked.
 //!
 //! Independent references: the Pinocchio golden forward kinematics
 //! (`crates/urdfcal/tests/data/golden_fk_*.json`, see that folder's README) for `fk`,
@@ -15,6 +16,8 @@ mod fk;
 mod helpers;
 #[path = "cli_core/info.rs"]
 mod info;
+#[path = "cli_core/outputs.rs"]
+mod outputs;
 
 use helpers::*;
 use predicates::prelude::*;

@@ -1,6 +1,6 @@
 //! `urdfcal apply`: patch corrected joint origins into a URDF.
 
-use crate::common::{write_output, CliError, CliResult};
+use crate::common::{write_all, CliError, CliResult, Files, Output};
 use std::path::PathBuf;
 use urdfcal::urdf::write::{patch, Corrections};
 
@@ -18,12 +18,19 @@ pub struct Args {
     /// Output URDF (written atomically).
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
-    /// Allow --out to be the input file; the original is kept as FILE.bak.
+    /// Allow --out to be the input file (through a symbolic link: its target); the
+    /// original is kept as FILE.bak, or FILE.bak.1, FILE.bak.2, ... if that exists.
     #[arg(long)]
     in_place: bool,
 }
 
 pub fn run(a: Args) -> CliResult {
+    let files = Files::new()
+        .input("--urdf", a.urdf.as_deref())
+        .input("--corrections", Some(&a.corrections))
+        .output("--out", Some(&a.out))
+        .in_place("--out", "--urdf", a.in_place)
+        .check()?;
     let urdf = match &a.urdf {
         None => urdfcal::urdf::Urdf::baxter(),
         Some(p) => urdfcal::urdf::Urdf::from_file(p)?,
@@ -42,7 +49,11 @@ pub fn run(a: Args) -> CliResult {
     };
     let edits = corr.edits(&urdf)?;
     let out = patch(&urdf, &edits)?;
-    write_output(&a.out, out.as_bytes(), a.urdf.as_deref(), a.in_place)?;
+    write_all(&[Output {
+        path: &a.out,
+        bytes: out.as_bytes(),
+        in_place: files.is_in_place("--out"),
+    }])?;
     eprintln!(
         "wrote {} ({} joint origin(s) corrected)",
         a.out.display(),

@@ -2,7 +2,7 @@
 //! corrected URDF and a JSON report.
 
 use crate::common::{
-    choices, note_ignored, write_output, CliError, CliResult, RobotArgs, ToolArgs,
+    choices, note_ignored, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs,
 };
 use crate::table::Table;
 use std::path::PathBuf;
@@ -146,7 +146,8 @@ pub struct Args {
     /// The calibrated URDF (the input patched: only changed origins differ).
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
-    /// Allow --out to be the input URDF; the original is kept as FILE.bak.
+    /// Allow --out to be the input URDF (through a symbolic link: its target); the
+    /// original is kept as FILE.bak, or FILE.bak.1, FILE.bak.2, ... if that exists.
     #[arg(long)]
     in_place: bool,
     /// JSON report (SI units).
@@ -158,6 +159,15 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> CliResult {
+    let files = Files::new()
+        .input("--urdf", a.robot.urdf.as_deref())
+        .input("--poses", a.poses.as_deref())
+        .input("--sweeps", a.sweeps.as_deref())
+        .input("--validate", a.validate.as_deref())
+        .output("--out", Some(&a.out))
+        .output("--report", a.report.as_deref())
+        .in_place("--out", "--urdf", a.in_place)
+        .check()?;
     let r = a.robot.load()?;
     let chain = &r.chain;
     let method = match a.method {
@@ -204,7 +214,6 @@ pub fn run(a: Args) -> CliResult {
     let cal = calibrate(chain, &nominal, poses.as_ref(), sweeps.as_ref(), &opts)?;
     let edits = origin_edits(chain, &cal.nominal, &cal.params);
     let text = patch(&r.urdf, &edits)?;
-    write_output(&a.out, text.as_bytes(), a.robot.urdf.as_deref(), a.in_place)?;
     let kf = method.uses_kf().then_some(opts.kf);
     if let Some(b) = cal.world_from_base() {
         eprintln!(
@@ -222,9 +231,20 @@ pub fn run(a: Args) -> CliResult {
         validate.as_ref(),
     );
     let json = serde_json::to_string_pretty(&report).expect("report serialises");
+    // The URDF and the report together, or neither.
+    let mut outputs = vec![Output {
+        path: &a.out,
+        bytes: text.as_bytes(),
+        in_place: files.is_in_place("--out"),
+    }];
     if let Some(p) = &a.report {
-        write_output(p, json.as_bytes(), None, false)?;
+        outputs.push(Output {
+            path: p,
+            bytes: json.as_bytes(),
+            in_place: false,
+        });
     }
+    write_all(&outputs)?;
     // Questionable axis fits (e.g. regression planes that are nearly vertical) are
     // reported on stderr, as `urdfcal axes` does, whatever the output format.
     for s in &cal.sweeps {

@@ -41,7 +41,7 @@ pub struct Args {
 
 pub fn run(a: Args) -> CliResult {
     if a.trials == 0 {
-        return Err(CliError::input("--trials must be at least 1"));
+        return Err(CliError::input("--trials must be at least 1, got 0"));
     }
     let sim_args = SimArgs {
         scenario: ScenarioKind::PaperTable3,

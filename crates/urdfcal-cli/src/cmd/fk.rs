@@ -1,6 +1,8 @@
 //! `urdfcal fk`: forward kinematics of joint vectors from a CSV file.
 
-use crate::common::{note_ignored, write_derived, CliError, CliResult, RobotArgs, ToolArgs};
+use crate::common::{
+    note_ignored, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs,
+};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::PathBuf;
 use urdfcal::data::PoseSet;
@@ -21,6 +23,11 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> CliResult {
+    Files::new()
+        .input("--urdf", a.robot.urdf.as_deref())
+        .input("--joints", Some(&a.joints))
+        .output("--out", a.out.as_deref())
+        .check()?;
     let r = a.robot.load()?;
     let names = r.chain.joint_names();
     let file = a.joints.display().to_string();
@@ -51,7 +58,11 @@ pub fn run(a: Args) -> CliResult {
     }
     let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
     match a.out {
-        Some(path) => write_derived(&path, &bytes, &a.joints)?,
+        Some(path) => write_all(&[Output {
+            path: &path,
+            bytes: &bytes,
+            in_place: false,
+        }])?,
         None => {
             // Like a file that cannot be written (a full disk, a closed pipe is handled by
             // SIGPIPE): not a bug of urdfcal.

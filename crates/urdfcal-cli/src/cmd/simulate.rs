@@ -40,7 +40,20 @@ pub struct SimArgs {
 }
 
 impl SimArgs {
+    /// The simulation options, checked (before anything is written: `demo` and
+    /// `simulate` call this before creating their folder).
     pub fn options(&self) -> CliResult<SimOptions> {
+        for (name, n) in [
+            ("--n-identify", self.n_identify),
+            ("--n-validate", self.n_validate),
+        ] {
+            if n == 0 {
+                return Err(CliError::with_hint(
+                    format!("{name} must be at least 1, got 0"),
+                    format!("give {name} a positive number of poses (default 150)"),
+                ));
+            }
+        }
         for (name, v) in [
             ("--noise-mm", self.noise_mm),
             ("--tracker-noise-mm", self.tracker_noise_mm),

@@ -1,6 +1,8 @@
 //! `urdfcal validate`: position errors of a (calibrated) model on measured poses.
 
-use crate::common::{note_ignored, write_derived, CliError, CliResult, RobotArgs, ToolArgs};
+use crate::common::{
+    note_ignored, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs,
+};
 use crate::table::Table;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
@@ -47,6 +49,12 @@ pub fn read_report(path: &Path) -> CliResult<CalibrationReport> {
 }
 
 pub fn run(a: Args) -> CliResult {
+    Files::new()
+        .input("--urdf", a.robot.urdf.as_deref())
+        .input("--report", a.report.as_deref())
+        .input("--poses", Some(&a.poses))
+        .output("--out", a.out.as_deref())
+        .check()?;
     let r = a.robot.load()?;
     let chain = &r.chain;
     let mut params = chain.nominal_params(a.tool.point());
@@ -82,7 +90,11 @@ pub fn run(a: Args) -> CliResult {
             w.write_record(&rec).map_err(anyhow::Error::from)?;
         }
         let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
-        write_derived(out, &bytes, &a.poses)?;
+        write_all(&[Output {
+            path: out,
+            bytes: &bytes,
+            in_place: false,
+        }])?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&sum).expect("json"));

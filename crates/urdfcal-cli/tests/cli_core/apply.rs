@@ -260,11 +260,11 @@ fn apply_in_place() {
     // --out equal to the input without --in-place: refused, input untouched, no .bak.
     let a = run_apply(Some(&src), &c, &src).code(2);
     let err = stderr_of(&a);
+    assert!(err.contains("--out and --urdf name the same file"), "{err}");
     assert!(
-        err.contains("refusing to overwrite the input file"),
+        err.contains("hint: refusing to overwrite") && err.contains("--in-place"),
         "{err}"
     );
-    assert!(err.contains("hint:") && err.contains("--in-place"), "{err}");
     assert_eq!(read(&src), original);
     assert_eq!(files_in(d), ["baxter.urdf", "c.json"]);
 

@@ -324,7 +324,7 @@ fn fk_out_refuses_the_input() {
             .code(2);
         let err = stderr_of(&a);
         assert!(
-            err.contains("refusing to overwrite the input file"),
+            err.contains("--out and --joints name the same file"),
             "{err}"
         );
         assert!(
