@@ -64,7 +64,21 @@ pub fn run(a: Args) -> CliResult {
                 "give the tool point either with --tool or through --report, not both",
             ));
         }
-        params = read_report(rep)?.frames_on(chain);
+        let report = read_report(rep)?;
+        if (report.base.as_str(), report.tip.as_str()) != (chain.base_link(), chain.tip_link()) {
+            return Err(CliError::with_hint(
+                format!(
+                    "{}: the report is for the chain {} -> {}, not {} -> {}",
+                    rep.display(),
+                    report.base,
+                    report.tip,
+                    chain.base_link(),
+                    chain.tip_link()
+                ),
+                format!("pass --base {} --tip {}", report.base, report.tip),
+            ));
+        }
+        params = report.frames_on(chain);
     }
     let names = chain.joint_names();
     let poses = PoseSet::from_path(&a.poses, &names)?;

@@ -72,6 +72,24 @@ fn validate_reproduces_the_after_numbers() {
             .as_f64()
             .unwrap();
         assert!(before > 5e-3 && after["vs_measured"]["mean_m"].as_f64().unwrap() < 2e-3);
+        // The report of another chain (here the tip left_hand_link) is refused.
+        let a = urdfcal()
+            .arg("validate")
+            .arg("--urdf")
+            .arg(sim.path(&format!("{tag}.urdf")))
+            .args(["--tip", "left_hand_link"])
+            .arg("--report")
+            .arg(sim.path(&format!("{tag}.json")))
+            .arg("--poses")
+            .arg(sim.path("validate.csv"))
+            .assert()
+            .code(2);
+        let err = stderr_of(&a);
+        assert!(
+            err.contains("base -> left_wrist, not base -> left_hand_link")
+                && err.contains("hint: pass --base base --tip left_wrist"),
+            "{err}"
+        );
     }
 }
 

@@ -3,8 +3,10 @@
 //! covariance), and, for the screw-axis method, the joint frames' orientations
 //! ([`orient`](super::orient)).
 
+use super::combine::{combine, Agreement, AxisEstimate};
+use super::error::AxisError;
+use super::fit::{fit_axis, AxisFit, AxisFitOptions};
 use super::orient::{orientations_from_axes, AxisCorrection, MeasuredAxis, OrientError};
-use super::{combine, fit_axis, Agreement, AxisError, AxisEstimate, AxisFit, AxisFitOptions};
 use crate::data::SweepSet;
 use crate::model::{Chain, Motion, Params};
 use serde::{Deserialize, Serialize};

@@ -11,6 +11,7 @@
 use super::error::CalibError;
 use super::options::{CalibrateOptions, KfConfig, KfPreset, Method};
 use super::result::Calibration;
+use super::run::calibrate;
 use crate::axis::PlaneMethod;
 use crate::data::{PoseSet, SweepSet};
 use crate::model::{Chain, Params};
@@ -233,8 +234,8 @@ pub fn compare(
             skipped.push(m.name.clone());
             continue;
         }
-        let result = super::calibrate(chain, nominal, Some(data.identify), data.sweeps, &m.opts)
-            .map(|c| {
+        let result =
+            calibrate(chain, nominal, Some(data.identify), data.sweeps, &m.opts).map(|c| {
                 let s = PoseErrors::of(&chain.kinematics(c.params.as_slice()), validate).summary();
                 (c, s)
             });

@@ -78,3 +78,50 @@ impl CalibError {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numerical_failures_are_internal_and_bad_data_is_input() {
+        let nan = CalibError::Lm {
+            file: "p.csv".into(),
+            source: LmError::NonFinite {
+                block: 3,
+                row: 1,
+                what: "Jacobian".into(),
+            },
+        };
+        assert_eq!(nan.kind(), ErrorKind::Internal);
+        let option = CalibError::Lm {
+            file: "p.csv".into(),
+            source: LmError::InvalidOption {
+                name: "ftol",
+                value: -1.0,
+                reason: "must be non-negative",
+            },
+        };
+        assert_eq!(option.kind(), ErrorKind::Input);
+        let rank = CalibError::Estimate(EstimateError::Underdetermined {
+            rows: 3,
+            params: 17,
+        });
+        assert_eq!(rank.kind(), ErrorKind::Input);
+        let internal = CalibError::Estimate(EstimateError::NonFinite {
+            what: "step 2: H".into(),
+        });
+        assert_eq!(internal.kind(), ErrorKind::Internal);
+        let few = CalibError::Select(SelectError::InsufficientPoses {
+            file: "p.csv".into(),
+            poses: 5,
+            rows: 15,
+            rank: 15,
+            structural_rank: 31,
+            candidates: 52,
+            need: 11,
+        });
+        assert_eq!(few.kind(), ErrorKind::Input);
+        assert!(few.to_string().contains("at least 11"));
+    }
+}

@@ -1,0 +1,63 @@
+//! One calibration: checks the inputs fit the chain and dispatches to the method.
+
+use super::error::CalibError;
+use super::linear;
+use super::nonlinear;
+use super::options::{CalibrateOptions, Method};
+use super::result::Calibration;
+use crate::data::{PoseSet, SweepSet};
+use crate::model::{Chain, Params};
+use crate::params::Registry;
+
+/// Calibrates `chain` starting from the full parameter vector `nominal`.
+pub fn calibrate(
+    chain: &Chain,
+    nominal: &Params,
+    poses: Option<&PoseSet>,
+    sweeps: Option<&SweepSet>,
+    opts: &CalibrateOptions,
+) -> Result<Calibration, CalibError> {
+    let method = opts.method;
+    if nominal.layout() != chain.layout() {
+        return Err(CalibError::Invalid(format!(
+            "the parameter vector is for {} movable joints, the chain {} -> {} has {}",
+            nominal.layout().n_joints,
+            chain.base_link,
+            chain.tip_link,
+            chain.dof()
+        )));
+    }
+    let mut out = Calibration::at_nominal(method, Registry::new(chain), nominal);
+    let need_poses = || {
+        poses.ok_or(CalibError::Missing {
+            method: method.as_str(),
+            what: "poses (--poses)",
+        })
+    };
+    if matches!(method, Method::Lm | Method::Ekf) {
+        nonlinear::run(chain, need_poses()?, sweeps, opts, &mut out)?;
+        return Ok(out);
+    }
+    if method.needs_sweeps() {
+        let s = sweeps.ok_or(CalibError::Missing {
+            method: method.as_str(),
+            what: "sweeps (--sweeps)",
+        })?;
+        linear::axes(chain, s, opts, &mut out)?;
+    }
+    if method.needs_poses() {
+        let p = need_poses()?;
+        if p.joint_names
+            .iter()
+            .map(String::as_str)
+            .ne(chain.joint_names())
+        {
+            return Err(CalibError::Invalid(format!(
+                "{}: the poses' joint columns are not the chain's joints",
+                p.file
+            )));
+        }
+        linear::positions(chain, p, opts, &mut out)?;
+    }
+    Ok(out)
+}
