@@ -21,6 +21,8 @@ mod nonlinear_kinds;
 mod nonlinear_recovery;
 #[path = "nonlinear/nonlinear_robust.rs"]
 mod nonlinear_robust;
+#[path = "nonlinear/nonlinear_sigma.rs"]
+mod nonlinear_sigma;
 #[path = "nonlinear/nonlinear_sweeps.rs"]
 mod nonlinear_sweeps;
 #[path = "nonlinear/nonlinear_urdf.rs"]

@@ -36,6 +36,11 @@ pub struct EstimateArgs {
     /// Measurement σ per axis in millimetres, when the poses file has no sigma column.
     #[arg(long, default_value_t = 1.0)]
     pub sigma_mm: f64,
+    /// Trust the stated σ (the poses' sigma column, or --sigma-mm) for the standard
+    /// errors, the bound and the noise floor. By default they use the a-posteriori σ:
+    /// the residuals' scale times the stated σ.
+    #[arg(long)]
+    pub sigma_fixed: bool,
     /// Plane fit of the axis method.
     #[arg(long, default_value = "tls", value_parser = choices(&PlaneMethod::ALL, PlaneMethod::as_str, PlaneMethod::description))]
     pub plane_fit: PlaneMethod,
@@ -93,6 +98,7 @@ impl EstimateArgs {
                 r: self.kf_r,
             },
             sigma_m: self.sigma_mm * 1e-3,
+            sigma_fixed: self.sigma_fixed,
             ..CalibrateOptions::default()
         };
         opts.axis.plane_method = self.plane_fit;
@@ -431,6 +437,20 @@ pub fn print_summary(chain: &Chain, cal: &Calibration, rep: &CalibrationReport) 
             Some(ba.after.vs_measured),
         );
         row("truth", ba.before.vs_truth, ba.after.vs_truth);
+    }
+    if let (Some(post), Some(scale)) = (rep.sigma_posterior_m, rep.residual_scale) {
+        let stated = post / scale;
+        println!(
+            "\nσ per axis: stated {:.3} mm, a posteriori {:.3} mm (residual scale {:.3}); {}",
+            stated * 1e3,
+            post * 1e3,
+            scale,
+            if rep.sigma_fixed {
+                "the statistics use the stated σ (--sigma-fixed)"
+            } else {
+                "the standard errors, the bound and the noise floor use the a-posteriori σ (--sigma-fixed to trust the stated one)"
+            }
+        );
     }
     if rep.identify.is_some() || rep.validate.is_some() {
         println!("\nposition error [mm]:");

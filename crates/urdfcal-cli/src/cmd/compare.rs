@@ -75,6 +75,16 @@ pub fn run(a: Args) -> CliResult {
         });
     }
     let (bound, lm_bound) = (c.bound, c.nonlinear_bound);
+    // The noise floor of the validation poses, each with its σ (the file's, else
+    // --sigma-mm).
+    let floor = if validate.is_empty() {
+        noise_floor_mean(sigma)
+    } else {
+        (0..validate.len())
+            .map(|i| noise_floor_mean(validate.sigma_of(i, sigma)))
+            .sum::<f64>()
+            / validate.len() as f64
+    };
     if !c.skipped.is_empty() {
         eprintln!(
             "note: no --sweeps: the methods that use them were skipped ({})",
@@ -84,7 +94,9 @@ pub fn run(a: Args) -> CliResult {
     if a.json {
         let out = json!({
             "identify": poses.file(), "validate": validate.file(),
-            "noise_floor_mean_m": noise_floor_mean(sigma),
+            "noise_floor_mean_m": floor,
+            "bound_parameters": c.bound_params,
+            "bound_lm_parameter_count": c.nonlinear_bound_params,
             "bound": bound,
             "bound_lm_parameters": lm_bound,
             "methods": rows.iter().map(|(n, s, t)| json!({
@@ -121,13 +133,17 @@ pub fn run(a: Args) -> CliResult {
             }
         }
     }
-    t.row([
-        "noise floor 2σ√(2/π)".to_string(),
-        mm(noise_floor_mean(sigma)),
-    ]);
+    t.row(["noise floor 2σ√(2/π)".to_string(), mm(floor)]);
+    let lm_label = match c.nonlinear_bound_params {
+        Some(k) => format!("estimation bound (lm's {k} parameters)"),
+        None => "estimation bound (lm's parameters)".to_string(),
+    };
     for (label, b) in [
-        ("estimation bound (lm's parameters)", lm_bound),
-        ("estimation bound (17 positions)", bound),
+        (lm_label, lm_bound),
+        (
+            format!("estimation bound ({} paper positions)", c.bound_params),
+            bound,
+        ),
     ] {
         let Some(b) = b else { continue };
         t.row([

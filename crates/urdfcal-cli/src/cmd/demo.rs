@@ -170,7 +170,7 @@ fn single_table(t: &Trial, sigma: f64) -> String {
     }
     if let Some(b) = t.bound {
         tab.row([
-            "estimation bound, 17 positions".to_string(),
+            format!("estimation bound, {} positions", t.bound_params),
             mm(b.vs_measured_mean_m),
             "".into(),
             "".into(),

@@ -161,7 +161,10 @@ pub fn summarise(trials: &[Trial]) -> Vec<Row> {
         });
     }
     rows.push(Row {
-        name: "estimation bound (paper's 17 positions)".into(),
+        name: format!(
+            "estimation bound (paper's {} positions)",
+            trials[0].bound_params
+        ),
         meas: median_band(
             &trials
                 .iter()

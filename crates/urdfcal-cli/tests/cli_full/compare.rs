@@ -89,9 +89,16 @@ fn compare_runs_every_method_with_the_noise_floor_and_both_bounds() {
     let floor = 2e-3 * (2.0 / std::f64::consts::PI).sqrt();
     assert!((js["noise_floor_mean_m"].as_f64().unwrap() - floor).abs() < 1e-15);
     assert_eq!(row(&table, "noise floor 2σ√(2/π)"), [1.596]);
+    // The labels carry the real counts.
+    assert_eq!(js["bound_parameters"], 17);
+    let k = js["bound_lm_parameter_count"].as_u64().unwrap();
+    assert!(k > 17, "{k}");
     for (key, label) in [
-        ("bound", "estimation bound (17 positions)"),
-        ("bound_lm_parameters", "estimation bound (lm's parameters)"),
+        ("bound", "estimation bound (17 paper positions)".to_string()),
+        (
+            "bound_lm_parameters",
+            format!("estimation bound (lm's {k} parameters)"),
+        ),
     ] {
         let b = &js[key];
         let (m, t) = (
@@ -99,16 +106,17 @@ fn compare_runs_every_method_with_the_noise_floor_and_both_bounds() {
             b["vs_truth_mean_m"].as_f64().unwrap(),
         );
         assert!(m > floor && t > 0.0 && t < m, "{key}: {b}");
-        let r = row(&table, label);
+        let r = row(&table, &label);
         assert!((r[0] - m * 1e3).abs() <= 5e-4 + 1e-9 && (r[1] - t * 1e3).abs() <= 5e-4 + 1e-9);
     }
 
-    // `compare`'s lm is `calibrate --method lm` (without the sweeps), bound included.
+    // `compare`'s lm is `calibrate --method lm` (without the sweeps), bound included
+    // (with the stated σ: `compare` on simulated data does not rescale it).
     let (rep, _) = calibrate(
         &sim,
         "identify.csv",
         Some("validate.csv"),
-        &["--method", "lm"],
+        &["--method", "lm", "--sigma-fixed"],
         "lm",
     );
     let lm = rows.iter().find(|m| m["name"] == "lm").unwrap();

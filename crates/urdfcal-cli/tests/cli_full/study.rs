@@ -25,14 +25,14 @@ fn study(args: &[&str]) -> Value {
 }
 
 /// Checks the rows: the nominal model, every method, the bounds, each with a band.
-fn check_rows(js: &Value, what: &str) {
+fn check_rows(js: &Value, what: &str, positions: usize) {
     assert_eq!(js["trials"], 4, "{what}");
     let rows = js["rows"].as_array().unwrap();
     let names: Vec<&str> = rows.iter().map(|r| r["name"].as_str().unwrap()).collect();
     let mut want = vec!["nominal (before)".to_string()];
     want.extend(all_methods(1e-3).into_iter().map(|m| m.name));
     want.push("estimation bound (lm's parameters)".into());
-    want.push("estimation bound (paper's 17 positions)".into());
+    want.push(format!("estimation bound (paper's {positions} positions)"));
     assert_eq!(names, want, "{what}");
     for r in rows {
         for key in ["vs_measured_mean_m", "vs_truth_mean_m"] {
@@ -64,10 +64,10 @@ fn median_truth(js: &Value, name: &str) -> f64 {
 #[test]
 fn study_lists_every_method_in_each_scenario() {
     let t3 = study(&[]);
-    check_rows(&t3, "paper-table3");
+    check_rows(&t3, "paper-table3", 17);
     assert_eq!(t3["scenario"], "paper-table3", "the flag's spelling");
     let t1 = study(&["--scenario", "paper-table1"]);
-    check_rows(&t1, "paper-table1");
+    check_rows(&t1, "paper-table1", 17);
     // Table 1's orientations: the position-only methods are stuck, lm is not.
     assert!(median_truth(&t1, "lsq") > 5e-3);
     assert!(median_truth(&t1, "lm") < 1.5e-3);
@@ -80,7 +80,18 @@ fn study_lists_every_method_in_each_scenario() {
         "--tip",
         "tool_link",
     ]);
-    check_rows(&rnd, "random");
+    // The label counts the test robot's own identifiable positions.
+    let chain = urdfcal::Chain::new(
+        &urdfcal::Urdf::from_file(&robot).unwrap(),
+        "base_link",
+        "tool_link",
+    )
+    .unwrap();
+    let n = urdfcal::params::scheme::paper_scheme(&chain)
+        .identifiable
+        .len();
+    assert_ne!(n, 17);
+    check_rows(&rnd, "random", n);
     assert!(median_truth(&rnd, "lm") < median_truth(&rnd, "nominal (before)") / 3.0);
 }
 

@@ -214,8 +214,12 @@ pub struct Comparison {
     pub skipped: Vec<String>,
     /// The bound for the paper's identifiable positions.
     pub bound: Option<Bound>,
+    /// How many positions that is.
+    pub bound_params: usize,
     /// The bound for the parameters the first `lm` without axis priors estimated.
     pub nonlinear_bound: Option<Bound>,
+    /// How many parameters that `lm` estimated.
+    pub nonlinear_bound_params: Option<usize>,
 }
 
 /// Runs every method of `methods` on `data` (see the module docs).
@@ -248,27 +252,30 @@ pub fn compare(
     let at = data.truth.unwrap_or(nominal);
     let positions = paper_scheme(chain).identifiable;
     let bound = estimation_bound(chain, at, &positions, data.identify, validate, data.sigma_m);
-    let nonlinear_bound = outcomes
+    let first_lm = outcomes
         .iter()
         .filter_map(|o| o.result.as_ref().ok())
         .find(|(c, _)| {
             c.method == Method::Lm && c.lm.as_ref().is_some_and(|l| l.axis_priors.is_empty())
-        })
-        .and_then(|(c, _)| {
-            estimation_bound(
-                chain,
-                data.truth.unwrap_or(&c.params),
-                &c.estimated,
-                data.identify,
-                validate,
-                data.sigma_m,
-            )
         });
+    let nonlinear_bound_params = first_lm.map(|(c, _)| c.estimated.len());
+    let nonlinear_bound = first_lm.and_then(|(c, _)| {
+        estimation_bound(
+            chain,
+            data.truth.unwrap_or(&c.params),
+            &c.estimated,
+            data.identify,
+            validate,
+            data.sigma_m,
+        )
+    });
     Comparison {
         before,
         methods: outcomes,
         skipped,
+        bound_params: positions.len(),
         bound,
         nonlinear_bound,
+        nonlinear_bound_params,
     }
 }

@@ -327,6 +327,11 @@ pub struct CalibrateOptions {
     /// Pose measurement σ per axis, metres, when the poses file has no `sigma` column
     /// (default 1 mm).
     pub sigma_m: f64,
+    /// Trust the stated σ (the file's `sigma` column or [`CalibrateOptions::sigma_m`])
+    /// for the standard errors, the bound and the noise floor. Default `false`: they
+    /// use the a-posteriori σ ([`crate::calibrate::Calibration::residual_scale`] times
+    /// the stated one).
+    pub sigma_fixed: bool,
     /// The axis fits of the sweeps.
     pub axis: AxisFitOptions,
     /// Options of `lm` and `ekf`.
@@ -339,6 +344,7 @@ impl Default for CalibrateOptions {
             method: Method::AxisKf,
             kf: KfConfig::default(),
             sigma_m: 1e-3,
+            sigma_fixed: false,
             axis: AxisFitOptions::default(),
             nonlinear: NonlinearOptions::default(),
         }

@@ -141,6 +141,15 @@ pub struct CalibrationReport {
     pub kf: Option<KfConfig>,
     /// Pose measurement noise σ per coordinate (m) assumed by the calibration.
     pub sigma_m: f64,
+    /// The a-posteriori σ: [`Calibration::residual_scale`] times the stated σ (the
+    /// median of the poses' σ), metres.
+    pub sigma_posterior_m: Option<f64>,
+    /// `√(Σ ‖r_i/σ_i‖² / (3n − k))` on the identification poses.
+    pub residual_scale: Option<f64>,
+    /// Whether the standard errors, the bound and the noise floor trust the stated σ
+    /// (`--sigma-fixed`); else they use the a-posteriori one.
+    #[serde(default)]
+    pub sigma_fixed: bool,
     /// Base link of the calibrated chain.
     pub base: String,
     /// Tip link of the calibrated chain.
@@ -216,12 +225,37 @@ impl CalibrationReport {
             before: PoseErrors::of(&nominal_kin, p).summary(),
             after: PoseErrors::of(&kin, p).summary(),
         };
+        // Everything below is linear in σ, so the a-posteriori σ scales it.
+        let scale = cal.sigma_scale();
         let bound = match (identify, validate) {
             (Some(id), Some(v)) => {
-                estimation_bound(chain, &cal.params, &cal.estimated, id, v, sigma_m)
+                estimation_bound(chain, &cal.params, &cal.estimated, id, v, sigma_m).map(|b| {
+                    Bound {
+                        vs_truth_mean_m: b.vs_truth_mean_m * scale,
+                        vs_measured_mean_m: b.vs_measured_mean_m * scale,
+                    }
+                })
             }
             _ => None,
         };
+        // The noise floor of the poses the errors are shown on (the validation poses,
+        // else the identification poses), each with its own σ.
+        let floor_poses = validate.or(identify);
+        let noise_floor =
+            floor_poses
+                .filter(|p| !p.is_empty())
+                .map_or(noise_floor_mean(sigma_m), |p| {
+                    (0..p.len())
+                        .map(|i| noise_floor_mean(p.sigma_of(i, sigma_m)))
+                        .sum::<f64>()
+                        / p.len() as f64
+                })
+                * scale;
+        let typical_sigma = identify.map_or(sigma_m, |p| {
+            let mut s = p.sigmas(sigma_m);
+            s.sort_by(|a, b| a.total_cmp(b));
+            s.get(s.len() / 2).copied().unwrap_or(sigma_m)
+        });
         let sweeps = cal
             .sweeps
             .iter()
@@ -288,6 +322,9 @@ impl CalibrationReport {
             method: cal.method.as_str().to_string(),
             kf,
             sigma_m,
+            sigma_posterior_m: cal.residual_scale.map(|s| s * typical_sigma),
+            residual_scale: cal.residual_scale,
+            sigma_fixed: cal.sigma_fixed,
             base: chain.base_link.clone(),
             tip: chain.tip_link.clone(),
             tool: cal.params.tool().into(),
@@ -303,7 +340,7 @@ impl CalibrationReport {
             unswept: cal.unswept.clone(),
             identify: identify.map(before_after),
             validate: validate.map(before_after),
-            noise_floor_mean_m: noise_floor_mean(sigma_m),
+            noise_floor_mean_m: noise_floor,
             bound,
             kf_history,
             identifiability,

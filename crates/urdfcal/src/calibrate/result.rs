@@ -39,6 +39,13 @@ pub struct Calibration {
     pub lm: Option<LmSummary>,
     /// `ekf`: settings and passes.
     pub ekf: Option<EkfSummary>,
+    /// `s = √(Σ_i ‖(p_i − z_i)/σ_i‖² / (3n − k))` on the identification poses at the
+    /// estimate (`k` estimated parameters): the residuals' scale in units of the stated
+    /// σ (≈ 1 when σ is right). `None` without poses or degrees of freedom.
+    pub residual_scale: Option<f64>,
+    /// Whether the statistics trust the stated σ (else they are scaled by
+    /// `residual_scale`; see [`crate::calibrate::CalibrateOptions::sigma_fixed`]).
+    pub sigma_fixed: bool,
 }
 
 impl Calibration {
@@ -58,14 +65,28 @@ impl Calibration {
             identifiability: None,
             lm: None,
             ekf: None,
+            residual_scale: None,
+            sigma_fixed: false,
         }
     }
 
-    /// Standard errors of the estimated parameters, when known.
+    /// The factor the statistics apply to the stated σ: 1 when σ is fixed or unknown,
+    /// else [`Calibration::residual_scale`].
+    pub fn sigma_scale(&self) -> f64 {
+        match (self.sigma_fixed, self.residual_scale) {
+            (false, Some(s)) if s.is_finite() && s > 0.0 => s,
+            _ => 1.0,
+        }
+    }
+
+    /// Standard errors of the estimated parameters, when known: `√diag` of
+    /// [`Calibration::covariance`] (which is for the stated σ) times
+    /// [`Calibration::sigma_scale`].
     pub fn std_errors(&self) -> Option<DVector<f64>> {
+        let s = self.sigma_scale();
         self.covariance
             .as_ref()
-            .map(|c| c.diagonal().map(|v| v.max(0.0).sqrt()))
+            .map(|c| c.diagonal().map(|v| v.max(0.0).sqrt() * s))
     }
 
     /// Whether some base-frame parameter was estimated.

@@ -34,8 +34,11 @@ pub fn calibrate(
             what: "poses (--poses)",
         })
     };
+    out.sigma_fixed = opts.sigma_fixed;
     if matches!(method, Method::Lm | Method::Ekf) {
-        nonlinear::run(chain, need_poses()?, sweeps, opts, &mut out)?;
+        let p = need_poses()?;
+        nonlinear::run(chain, p, sweeps, opts, &mut out)?;
+        out.residual_scale = residual_scale(chain, &out, p, opts.sigma_m);
         return Ok(out);
     }
     if method.needs_sweeps() {
@@ -58,6 +61,24 @@ pub fn calibrate(
             )));
         }
         linear::positions(chain, p, opts, &mut out)?;
+        out.residual_scale = residual_scale(chain, &out, p, opts.sigma_m);
     }
     Ok(out)
+}
+
+/// `√(Σ_i ‖(p_i − z_i)/σ_i‖² / (3n − k))` at the estimate (see
+/// [`Calibration::residual_scale`]).
+fn residual_scale(chain: &Chain, cal: &Calibration, poses: &PoseSet, sigma_m: f64) -> Option<f64> {
+    let dof = (3 * poses.len()).checked_sub(cal.estimated.len())?;
+    if dof == 0 || poses.measured().len() != poses.len() {
+        return None;
+    }
+    let kin = chain.kinematics(cal.params.as_slice());
+    let chi2: f64 = (0..poses.len())
+        .map(|i| {
+            let r = kin.tool_position(poses.joints(i)) - poses.measured()[i];
+            (r / poses.sigma_of(i, sigma_m)).norm_squared()
+        })
+        .sum();
+    Some((chi2 / dof as f64).sqrt())
 }

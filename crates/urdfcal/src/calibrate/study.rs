@@ -16,6 +16,8 @@ pub struct Trial {
     pub methods: Vec<MethodOutcome>,
     /// The estimation bound for the paper's position parameters.
     pub bound: Option<Bound>,
+    /// How many positions that is.
+    pub bound_params: usize,
     /// The bound for the parameters the first `lm` method without sweeps estimated,
     /// when one ran.
     pub nonlinear_bound: Option<Bound>,
@@ -40,6 +42,7 @@ pub fn run_trial(sim: &Simulation, methods: &[MethodSpec], seed: u64, sigma_m: f
         before: c.before,
         methods: c.methods,
         bound: c.bound,
+        bound_params: c.bound_params,
         nonlinear_bound: c.nonlinear_bound,
     }
 }

@@ -1,0 +1,87 @@
+//! Honest statistics: measured with σ = 0.1 mm but calibrated with the default 1 mm
+//! assumed (the poses file has no `sigma` column), the fit reports the a-posteriori σ
+//! (≈ 0.1 mm), and its standard errors, bound and noise floor use it unless the stated
+//! σ is trusted (`sigma_fixed`).
+use crate::nonlinear_common::*;
+use urdfcal::calibrate::report::CalibrationReport;
+use urdfcal::calibrate::{calibrate, CalibrateOptions, Method};
+use urdfcal::params::Group;
+use urdfcal::sim::paper_robot;
+use urdfcal::urdf::Urdf;
+
+#[test]
+fn the_posterior_sigma_replaces_an_assumed_one() {
+    let mut s = sim(paper_robot(&Urdf::baxter(), true).unwrap(), 1e-4, 150, 21);
+    s.identify.set_sigma(None);
+    s.validate.set_sigma(None);
+    let chain = &s.robot.chain;
+    let run = |method, fixed: bool| {
+        let mut o = match method {
+            Method::Lm => lm_options(&[Group::Positions, Group::Orientations, Group::Tool], false),
+            m => CalibrateOptions {
+                method: m,
+                ..CalibrateOptions::default()
+            },
+        };
+        o.sigma_fixed = fixed;
+        let cal = calibrate(chain, &s.robot.nominal_params, Some(&s.identify), None, &o).unwrap();
+        let rep = CalibrationReport::new(
+            chain,
+            &cal,
+            None,
+            o.sigma_m,
+            Some(&s.identify),
+            Some(&s.validate),
+        );
+        (cal, rep)
+    };
+    let (cal, rep) = run(Method::Lm, false);
+    let scale = cal.residual_scale.unwrap();
+    // 450 rows: the scale is known to a few per cent.
+    assert!((scale - 0.1).abs() < 0.01, "residual scale {scale}");
+    let post = rep.sigma_posterior_m.unwrap();
+    assert!((post - 1e-4).abs() < 1e-5, "{post}");
+    assert_eq!(rep.sigma_m, 1e-3);
+    // lm's own residual scale says the same.
+    let lm_scale = cal.lm.as_ref().unwrap().residual_scale;
+    assert!(
+        (lm_scale / scale - 1.0).abs() < 0.02,
+        "{lm_scale} vs {scale}"
+    );
+    // The noise floor is that of σ = 0.1 mm, not 1 mm.
+    let floor = rep.noise_floor_mean_m;
+    assert!((floor / 1.596e-4 - 1.0).abs() < 0.1, "{floor}");
+    // Trusting the stated 1 mm gives 1/scale times larger standard errors and bound.
+    let (cal_fixed, rep_fixed) = run(Method::Lm, true);
+    let (se, se_fixed) = (cal.std_errors().unwrap(), cal_fixed.std_errors().unwrap());
+    for (a, b) in se.iter().zip(se_fixed.iter()) {
+        assert!((a / b - scale).abs() < 1e-9 * scale, "{a} vs {b}");
+    }
+    let (b, bf) = (rep.bound.unwrap(), rep_fixed.bound.unwrap());
+    assert!((b.vs_truth_mean_m / bf.vs_truth_mean_m - scale).abs() < 1e-9);
+    assert!((rep_fixed.noise_floor_mean_m - 1.5957691216057308e-3).abs() < 1e-12);
+    assert!(rep_fixed.sigma_fixed && !rep.sigma_fixed);
+    // The honest bound predicts the accuracy reached against the truth; the stated
+    // σ's is ten times too pessimistic.
+    let achieved = rep
+        .validate
+        .as_ref()
+        .unwrap()
+        .after
+        .vs_truth
+        .unwrap()
+        .mean_m;
+    let ratio = achieved / b.vs_truth_mean_m;
+    assert!(
+        ratio > 0.6 && ratio < 1.6,
+        "achieved {achieved} vs bound {b:?}"
+    );
+    assert!(achieved < 0.2 * bf.vs_truth_mean_m, "{achieved} vs {bf:?}");
+    // The linear methods get the same treatment.
+    let (lsq, rep_lsq) = run(Method::Lsq, false);
+    assert!(
+        lsq.residual_scale.unwrap() > 1.0,
+        "orientations are off: lsq cannot fit"
+    );
+    assert!(rep_lsq.sigma_posterior_m.unwrap() > 1e-4);
+}
