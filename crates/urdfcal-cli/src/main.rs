@@ -7,7 +7,7 @@ mod cmd;
 mod common;
 mod table;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 #[derive(Parser)]
 #[command(
@@ -50,6 +50,30 @@ enum Command {
     Compare(cmd::compare::Args),
 }
 
+/// The command line, with negative numbers taken as option values (`--noise-mm -1` is
+/// then refused by the option's own check, not by clap as an unknown argument).
+fn parse_args() -> Cli {
+    let negative_numbers = |c: clap::Command| {
+        c.mut_args(|a| {
+            if a.get_action().takes_values() {
+                a.allow_negative_numbers(true)
+            } else {
+                a
+            }
+        })
+    };
+    let mut cmd = negative_numbers(Cli::command());
+    let names: Vec<String> = cmd
+        .get_subcommands()
+        .map(|s| s.get_name().to_string())
+        .collect();
+    for n in names {
+        cmd = cmd.mut_subcommand(n, negative_numbers);
+    }
+    let matches = cmd.get_matches();
+    Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+}
+
 fn main() {
     // Behave like other Unix tools when the reader of stdout goes away (`| head`).
     #[cfg(unix)]
@@ -57,7 +81,7 @@ fn main() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    let cli = Cli::parse();
+    let cli = parse_args();
     let result = match cli.command {
         Command::Info(a) => cmd::info::run(a),
         Command::Fk(a) => cmd::fk::run(a),

@@ -107,7 +107,7 @@ pub fn run(a: Args) -> CliResult {
             })).collect::<Vec<_>>(),
         });
         println!("{}", serde_json::to_string_pretty(&out).expect("json"));
-        return Ok(());
+        return all_failed(&c);
     }
     let mm = |x: f64| format!("{:.3}", x * 1e3);
     let mut t = Table::new([
@@ -165,5 +165,18 @@ pub fn run(a: Args) -> CliResult {
     for f in failures {
         eprintln!("note: {f}");
     }
-    Ok(())
+    all_failed(&c)
+}
+
+/// A comparison in which no method produced a result is a failure (exit 2), with the
+/// first method's reason.
+fn all_failed(c: &urdfcal::calibrate::compare::Comparison) -> CliResult {
+    let first = c.methods.iter().find_map(|m| m.result.as_ref().err());
+    match first {
+        Some(e) if c.methods.iter().all(|m| m.result.is_err()) => Err(CliError::with_hint(
+            format!("every method failed on these data; the first: {e}"),
+            "the notes above give each method's reason",
+        )),
+        _ => Ok(()),
+    }
 }

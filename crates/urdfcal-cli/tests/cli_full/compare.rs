@@ -156,3 +156,54 @@ fn compare_without_sweeps_skips_the_methods_that_use_them_and_says_so() {
     }
     assert!(err.contains("note: no --sweeps"), "{err}");
 }
+
+#[test]
+fn compare_where_every_method_fails_exits_2() {
+    // Three identification poses: too few for every method.
+    let sim = Sim::new(&["--n-identify", "3", "--n-validate", "10"]);
+    let a = urdfcal()
+        .arg("compare")
+        .args(sim.robot())
+        .arg("--poses")
+        .arg(sim.path("identify.csv"))
+        .arg("--validate")
+        .arg(sim.path("validate.csv"))
+        .assert()
+        .code(2);
+    let err = stderr_of(&a);
+    assert!(err.contains("every method failed"), "{err}");
+    assert!(err.contains("poses"), "{err}");
+}
+
+#[test]
+fn negative_numbers_reach_the_options_own_checks() {
+    // `--noise-mm -1` as two words: the option's check answers, not clap's
+    // "unexpected argument '-1'".
+    let a = urdfcal()
+        .args(["demo", "--noise-mm", "-1", "--out"])
+        .arg(tempfile::tempdir().unwrap().path().join("d"))
+        .assert()
+        .code(2);
+    let err = stderr_of(&a);
+    assert!(
+        err.contains("--noise-mm must be a non-negative number, got -1"),
+        "{err}"
+    );
+    let a = urdfcal()
+        .args([
+            "compare",
+            "--sigma-mm",
+            "-0.5",
+            "--poses",
+            "p.csv",
+            "--validate",
+            "v.csv",
+        ])
+        .assert()
+        .code(2);
+    assert!(
+        !stderr_of(&a).contains("unexpected argument"),
+        "{}",
+        stderr_of(&a)
+    );
+}
