@@ -79,6 +79,24 @@ pub(super) fn candidates(
     Ok(c)
 }
 
+/// At most [`ANALYSIS_MAX_POSES`] evenly spaced poses of `points` (with their σ) and
+/// the number of poses each stands for; `None` when there are no more than that.
+pub(super) fn analysis_subset(points: &PointMeasurements<'_>) -> Option<(PoseSet, Vec<f64>, f64)> {
+    let n = points.poses().len();
+    if n <= ANALYSIS_MAX_POSES {
+        return None;
+    }
+    let idx: Vec<usize> = (0..ANALYSIS_MAX_POSES)
+        .map(|k| k * n / ANALYSIS_MAX_POSES)
+        .collect();
+    let sigma = idx.iter().map(|&i| points.sigma()[i]).collect();
+    Some((
+        points.poses().subset(&idx),
+        sigma,
+        n as f64 / ANALYSIS_MAX_POSES as f64,
+    ))
+}
+
 /// Random joint vectors within the limits (continuous joints in [−π, π]), seeded.
 fn random_poses(chain: &Chain, n: usize) -> PoseSet {
     let mut rng = ChaCha8Rng::seed_from_u64(STRUCTURAL_SEED);
@@ -135,12 +153,8 @@ pub(super) fn select_on_data(
     // analysis proper, which is slow on a rank-deficient Jacobian of many columns.
     let n = poses.len();
     let mut j = None;
-    if n > ANALYSIS_MAX_POSES {
-        let idx: Vec<usize> = (0..ANALYSIS_MAX_POSES)
-            .map(|k| k * n / ANALYSIS_MAX_POSES)
-            .collect();
-        let sub = poses.subset(&idx);
-        let sub_points = PointMeasurements::new(&sub, idx.iter().map(|&i| sigma[i]).collect());
+    if let Some((sub, sub_sigma, _)) = analysis_subset(points) {
+        let sub_points = PointMeasurements::new(&sub, sub_sigma);
         let js = jacobian(chain, start, candidates, &sub_points, priors)?;
         if scaled_rank(&js, opts) >= structural_rank {
             j = Some(js);

@@ -79,7 +79,9 @@
 //! [`EkfConfig`]: crate::calibrate::EkfConfig
 
 use super::error::CalibError;
-use super::identify::{axis_priors, candidates, ident_options, pose_sigmas, select_on_data};
+use super::identify::{
+    analysis_subset, axis_priors, candidates, ident_options, pose_sigmas, select_on_data,
+};
 use super::options::{CalibrateOptions, EkfPreset, Method, NonlinearOptions};
 use super::result::{Calibration, DownweightedPose, EkfSummary, LmLeg, LmSummary, Refit};
 use crate::data::{PoseSet, SweepSet};
@@ -257,19 +259,11 @@ fn check_solution(
 /// [`crate::params::selection::ANALYSIS_MAX_POSES`] evenly spaced poses (their part
 /// scaled to the full count) and every prior.
 fn information(data: &Data<'_>, at: &Params, kept: &[usize]) -> Result<Information, CalibError> {
-    use crate::params::selection::ANALYSIS_MAX_POSES;
-    let poses = data.poses();
-    let n = poses.len();
-    if n <= ANALYSIS_MAX_POSES {
+    let Some((sub, sigma, weight)) = analysis_subset(&data.points) else {
         let problem = data.problem(at, kept)?;
         return Ok(Information::of_problem(&problem, &at.select(kept)));
-    }
-    let idx: Vec<usize> = (0..ANALYSIS_MAX_POSES)
-        .map(|k| k * n / ANALYSIS_MAX_POSES)
-        .collect();
-    let sub = poses.subset(&idx);
-    let sigma = idx.iter().map(|&i| data.points.sigma()[i]).collect();
-    let points = PointMeasurements::new(&sub, sigma).weighted(n as f64 / ANALYSIS_MAX_POSES as f64);
+    };
+    let points = PointMeasurements::new(&sub, sigma).weighted(weight);
     let kinds: Vec<&dyn Measurements> = vec![&points, &data.priors];
     let problem = Problem::new(data.chain, at, kept.to_vec(), kinds)?;
     Ok(Information::of_problem(&problem, &at.select(kept)))

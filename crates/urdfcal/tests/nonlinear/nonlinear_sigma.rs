@@ -85,3 +85,29 @@ fn the_posterior_sigma_replaces_an_assumed_one() {
     );
     assert!(rep_lsq.sigma_posterior_m.unwrap() > 1e-4);
 }
+
+/// Beyond `ANALYSIS_MAX_POSES` poses the analysis and the solution check run on an evenly
+/// spaced subset; the fit uses every pose and lands on the truth.
+#[test]
+fn large_pose_sets_take_the_subset_path() {
+    let n = urdfcal::params::selection::ANALYSIS_MAX_POSES + 500;
+    let s = sim(paper_robot(&Urdf::baxter(), true).unwrap(), 1e-3, n, 5);
+    let o = lm_options(&[Group::Positions, Group::Orientations, Group::Tool], false);
+    let cal = calibrate(
+        &s.robot.chain,
+        &s.robot.nominal_params,
+        Some(&s.identify),
+        None,
+        &o,
+    )
+    .unwrap();
+    let lm = cal.lm.as_ref().unwrap();
+    assert!(lm.converged, "{lm:?}");
+    assert_eq!(lm.rows, 3 * n);
+    // The paper's tool point on w2's axis: its tilt is fixed at the solution, as with
+    // fewer poses.
+    assert!(lm.refit.is_some());
+    let d = fk_difference(&s.robot.chain, &cal.params, &s.robot.true_params, 200, 3);
+    // 3500 poses at σ = 1 mm: about 0.1 mm mean against the truth; 0.5 mm at worst.
+    assert!(d < 5e-4, "largest tool-point difference to the truth {d} m");
+}
