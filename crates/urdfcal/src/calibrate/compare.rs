@@ -42,16 +42,6 @@ pub enum MethodId {
 }
 
 impl MethodId {
-    /// The paper's six, in the order of the tables.
-    pub const PAPER: [MethodId; 6] = [
-        MethodId::KfPaper,
-        MethodId::KfPaperTable4,
-        MethodId::KfStatistical,
-        MethodId::Lsq,
-        MethodId::AxisKfPaper,
-        MethodId::AxisKfTls,
-    ];
-
     /// All nine.
     pub const ALL: [MethodId; 9] = [
         MethodId::KfPaper,
@@ -64,6 +54,12 @@ impl MethodId {
         MethodId::LmSweeps,
         MethodId::Ekf,
     ];
+
+    /// One of the paper's six (the filter and least-squares variants and the two-step
+    /// pipelines), not a nonlinear method.
+    pub fn is_paper(self) -> bool {
+        !matches!(self, MethodId::Lm | MethodId::LmSweeps | MethodId::Ekf)
+    }
 
     /// The row label of the tables.
     pub fn label(self) -> &'static str {
@@ -161,8 +157,9 @@ impl MethodSpec {
 /// did it (regression planes, paper settings) and corrected (total least squares,
 /// statistical filter).
 pub fn paper_methods(sigma_m: f64) -> Vec<MethodSpec> {
-    MethodId::PAPER
+    MethodId::ALL
         .iter()
+        .filter(|id| id.is_paper())
         .map(|&id| MethodSpec::standard(id, sigma_m))
         .collect()
 }
