@@ -4,15 +4,24 @@ use std::path::{Path, PathBuf};
 use urdfcal::model::Chain;
 use urdfcal::urdf::Urdf;
 
-/// A failure with its exit code: 2 for bad input or usage, 1 for an internal failure.
+/// A failure with its exit code: 2 for bad input or usage, 3 for a fit that is not
+/// usable (`calibrate`), 1 for an internal failure.
 #[derive(Debug)]
 pub enum CliError {
     Input {
         message: String,
         hint: Option<String>,
     },
+    /// The command ran but refuses its result: `message`, then `lines` as they are.
+    Refused {
+        message: String,
+        lines: Vec<String>,
+    },
     Internal(anyhow::Error),
 }
+
+/// The exit code of a refused result ([`CliError::Refused`]).
+pub const EXIT_REFUSED: i32 = 3;
 
 impl CliError {
     pub fn input(message: impl std::fmt::Display) -> CliError {
@@ -36,6 +45,13 @@ impl CliError {
                     eprintln!("hint: {h}");
                 }
                 2
+            }
+            CliError::Refused { message, lines } => {
+                eprintln!("error: {message}");
+                for l in lines {
+                    eprintln!("{l}");
+                }
+                EXIT_REFUSED
             }
             CliError::Internal(e) => {
                 eprintln!("internal error: {e:#}");

@@ -11,6 +11,8 @@ mod nonlinear_accuracy;
 mod nonlinear_base;
 #[path = "nonlinear/nonlinear_ekf.rs"]
 mod nonlinear_ekf;
+#[path = "nonlinear/nonlinear_frame.rs"]
+mod nonlinear_frame;
 #[path = "nonlinear/nonlinear_ident.rs"]
 mod nonlinear_ident;
 #[path = "nonlinear/nonlinear_jacobian.rs"]

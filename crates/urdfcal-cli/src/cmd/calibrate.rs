@@ -7,7 +7,10 @@ use crate::common::{
 use crate::table::Table;
 use std::path::PathBuf;
 use urdfcal::axis::PlaneMethod;
+use urdfcal::calibrate::fingerprint::Fingerprints;
+use urdfcal::calibrate::frame::{check_frame, FrameCheck, NOISE_MULTIPLE, REGISTERED_FRACTION};
 use urdfcal::calibrate::report::CalibrationReport;
+use urdfcal::calibrate::verdict::Usability;
 use urdfcal::calibrate::{
     calibrate, CalibrateOptions, Calibration, EkfPreset, KfConfig, KfPreset, Method,
 };
@@ -15,8 +18,11 @@ use urdfcal::data::{PoseSet, SweepSet};
 use urdfcal::estimate::lm::Loss;
 use urdfcal::model::patch::origin_edits;
 use urdfcal::model::Chain;
-use urdfcal::params::Unit;
+use urdfcal::params::{Group, Unit};
 use urdfcal::urdf::write::patch;
+
+/// The parameter groups `lm` and `ekf` estimate without `--params`.
+pub const DEFAULT_GROUPS: &str = "positions,orientations,tool";
 
 /// Estimation options shared by `calibrate`, `demo` and `compare`.
 #[derive(clap::Args, Debug, Clone)]
@@ -44,13 +50,11 @@ pub struct EstimateArgs {
     /// Plane fit of the axis method.
     #[arg(long, default_value = "tls", value_parser = choices(&PlaneMethod::ALL, PlaneMethod::as_str, PlaneMethod::description))]
     pub plane_fit: PlaneMethod,
-    /// lm, ekf: parameter groups to estimate (positions, orientations, offsets, base, tool).
-    #[arg(
-        long,
-        value_name = "GROUPS",
-        default_value = "positions,orientations,tool"
-    )]
-    pub params: String,
+    /// lm, ekf: parameter groups to estimate (positions, orientations, offsets, base,
+    /// tool). Default: positions,orientations,tool; `calibrate` adds base when the
+    /// measurements look like another frame than the base link.
+    #[arg(long, value_name = "GROUPS")]
+    pub params: Option<String>,
     /// lm: robust loss on each pose's residual in σ, `huber:K` or `cauchy:K` (e.g. huber:2).
     #[arg(long, value_name = "LOSS")]
     pub robust: Option<String>,
@@ -102,8 +106,13 @@ impl EstimateArgs {
             ..CalibrateOptions::default()
         };
         opts.axis.plane_method = self.plane_fit;
-        let groups: Result<Vec<urdfcal::params::Group>, _> =
-            self.params.split(',').map(|g| g.trim().parse()).collect();
+        let groups: Result<Vec<urdfcal::params::Group>, _> = self
+            .params
+            .as_deref()
+            .unwrap_or(DEFAULT_GROUPS)
+            .split(',')
+            .map(|g| g.trim().parse())
+            .collect();
         let nl = &mut opts.nonlinear;
         nl.groups = groups.map_err(|e| {
             CliError::with_hint(
@@ -141,7 +150,9 @@ pub struct Args {
     /// Sweeps CSV of the axis method.
     #[arg(long, value_name = "S.csv")]
     sweeps: Option<PathBuf>,
-    /// Method. Default: axis+kf with --sweeps, else kf.
+    /// Method. Default: lm over positions, orientations and the tool point (and the base
+    /// frame when the measurements look like another frame), with --sweeps as axis
+    /// priors. The paper's two-step method is axis+kf.
     #[arg(long, value_parser = choices(&Method::ALL, Method::as_str, Method::description))]
     method: Option<Method>,
     #[command(flatten)]
@@ -162,6 +173,10 @@ pub struct Args {
     /// Print the JSON report on stdout instead of tables.
     #[arg(long)]
     json: bool,
+    /// Write the URDF and the report of a fit that is not usable (its residuals far
+    /// above the noise); the exit code is still 3.
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(a: Args) -> CliResult {
@@ -176,12 +191,22 @@ pub fn run(a: Args) -> CliResult {
         .check()?;
     let r = a.robot.load()?;
     let chain = &r.chain;
-    let method = match a.method {
-        Some(m) => m,
-        None if a.sweeps.is_some() => Method::AxisKf,
-        None => Method::Kf,
-    };
-    let opts = a.est.options(method)?;
+    if chain.dof() == 0 {
+        return Err(CliError::with_hint(
+            format!(
+                "{}: the chain {} -> {} has no movable joint: there is nothing to calibrate \
+                 (every joint column of the data would be ignored)",
+                r.urdf.file_name,
+                chain.base_link(),
+                chain.tip_link()
+            ),
+            "choose --base and --tip so that the chain holds the measured joints (`urdfcal info` lists the tree)",
+        ));
+    }
+    // Without --method: lm over the groups the data support, with the sweeps (when
+    // given) as axis priors. The paper's two-step method is `--method axis+kf`.
+    let method = a.method.unwrap_or(Method::Lm);
+    let mut opts = a.est.options(method)?;
     let names = chain.joint_names();
     let poses = a
         .poses
@@ -200,7 +225,7 @@ pub fn run(a: Args) -> CliResult {
     if method.needs_sweeps() && a.sweeps.is_none() {
         return Err(CliError::with_hint(
             format!("method '{}' needs sweeps", method.as_str()),
-            "pass --sweeps S.csv, or use --method kf",
+            "pass --sweeps S.csv, or use --method lm",
         ));
     }
     let sweeps = a
@@ -217,6 +242,12 @@ pub fn run(a: Args) -> CliResult {
         .map(|p| PoseSet::from_path(p, &names))
         .transpose()?;
     let nominal = chain.nominal_params(a.tool.point());
+    let frame = poses
+        .as_ref()
+        .and_then(|p| check_frame(chain, &nominal, p, opts.sigma_m));
+    if let Some(f) = frame.as_ref().filter(|f| f.another_frame) {
+        measurement_frame(f, method, &mut opts, a.est.params.is_some(), chain);
+    }
     let cal = calibrate(chain, &nominal, poses.as_ref(), sweeps.as_ref(), &opts)?;
     let edits = origin_edits(chain, &cal.nominal, &cal.params);
     let text = patch(&r.urdf, &edits)?;
@@ -228,7 +259,7 @@ pub fn run(a: Args) -> CliResult {
             b.rotation.scaled_axis().as_slice()
         );
     }
-    let report = CalibrationReport::new(
+    let mut report = CalibrationReport::new(
         chain,
         &cal,
         kf,
@@ -236,21 +267,39 @@ pub fn run(a: Args) -> CliResult {
         poses.as_ref(),
         validate.as_ref(),
     );
+    let verdict = Usability::of(chain, &cal, validate.as_ref(), opts.sigma_m, frame.as_ref());
+    let refused = !verdict.usable;
+    let writes = !refused || a.force;
+    report.usability = Some(Usability {
+        forced: refused && a.force,
+        ..verdict.clone()
+    });
+    report.frame_check = frame;
+    report.urdf_file = Some(r.urdf.file_name.clone());
+    report.out_file = writes.then(|| a.out.display().to_string());
+    report.fingerprint = Some(Fingerprints::new(
+        r.urdf.source(),
+        chain,
+        &a.tool.point(),
+        writes.then_some(text.as_str()),
+    ));
     let json = serde_json::to_string_pretty(&report).expect("report serialises");
-    // The URDF and the report together, or neither.
-    let mut outputs = vec![Output {
-        path: &a.out,
-        bytes: text.as_bytes(),
-        in_place: files.is_in_place("--out"),
-    }];
-    if let Some(p) = &a.report {
-        outputs.push(Output {
-            path: p,
-            bytes: json.as_bytes(),
-            in_place: false,
-        });
+    if writes {
+        // The URDF and the report together, or neither.
+        let mut outputs = vec![Output {
+            path: &a.out,
+            bytes: text.as_bytes(),
+            in_place: files.is_in_place("--out"),
+        }];
+        if let Some(p) = &a.report {
+            outputs.push(Output {
+                path: p,
+                bytes: json.as_bytes(),
+                in_place: false,
+            });
+        }
+        write_all(&outputs)?;
     }
-    write_all(&outputs)?;
     // Questionable axis fits (e.g. regression planes that are nearly vertical) are
     // reported on stderr, as `urdfcal axes` does, whatever the output format.
     for s in &cal.sweeps {
@@ -266,13 +315,99 @@ pub fn run(a: Args) -> CliResult {
         println!("{json}");
     } else {
         print_summary(chain, &cal, &report);
-        eprintln!(
-            "wrote {} ({} joint origin(s) corrected)",
-            a.out.display(),
-            edits.len()
-        );
+        if writes {
+            eprintln!(
+                "wrote {} ({} joint origin(s) corrected)",
+                a.out.display(),
+                edits.len()
+            );
+        }
+    }
+    if refused {
+        return Err(refusal(&verdict, &a, method));
     }
     Ok(())
+}
+
+/// The measurements look like another frame than the base link: the default fit
+/// estimates the base frame (group `base`); otherwise say what to do.
+fn measurement_frame(
+    f: &FrameCheck,
+    method: Method,
+    opts: &mut CalibrateOptions,
+    params_given: bool,
+    chain: &Chain,
+) {
+    let what = format!(
+        "the measurements look like they are in another frame than the base link '{}': a rigid \
+         registration of the nominal model removes {:.1} % of the RMS error ({:.3} mm -> {:.3} mm; \
+         the rule: at most {:.0} % left, from at least {} times the noise)",
+        chain.base_link(),
+        f.removed_fraction() * 100.0,
+        f.rms_nominal_m * 1e3,
+        f.rms_registered_m * 1e3,
+        REGISTERED_FRACTION * 100.0,
+        NOISE_MULTIPLE
+    );
+    let groups = &mut opts.nonlinear.groups;
+    match method {
+        Method::Lm | Method::Ekf if groups.contains(&Group::Base) => {}
+        Method::Lm | Method::Ekf if !params_given => {
+            groups.push(Group::Base);
+            eprintln!(
+                "note: {what}; estimating the base frame too (group 'base'): it goes into the \
+                 report, not the URDF"
+            );
+        }
+        Method::Lm | Method::Ekf => {
+            eprintln!(
+                "warning: {what}; --params has no 'base', so the URDF will absorb that frame"
+            );
+            eprintln!("hint: add base to --params");
+        }
+        _ => {
+            eprintln!(
+                "warning: {what}; '{}' cannot estimate a base frame",
+                method.as_str()
+            );
+            eprintln!("hint: use --method lm (it estimates the base frame then)");
+        }
+    }
+}
+
+/// Exit 3: why the fit is not usable, the likely causes, and what was (not) written.
+fn refusal(v: &Usability, a: &Args, method: Method) -> CliError {
+    let mut lines = vec!["likely causes, most likely first:".to_string()];
+    for (k, c) in v.causes.iter().enumerate() {
+        lines.push(format!("  {}. {c}", k + 1));
+    }
+    if a.force {
+        lines.push(format!(
+            "note: --force: wrote {}{} although the fit is not usable; exit code 3",
+            a.out.display(),
+            a.report
+                .as_ref()
+                .map(|p| format!(" and {}", p.display()))
+                .unwrap_or_default()
+        ));
+    } else {
+        lines.push(format!(
+            "note: nothing was written (not {}{}); --force writes them anyway (and still exits 3)",
+            a.out.display(),
+            a.report
+                .as_ref()
+                .map(|p| format!(", not {}", p.display()))
+                .unwrap_or_default()
+        ));
+    }
+    CliError::Refused {
+        message: format!(
+            "the fit ({}) is not usable: {}",
+            method.as_str(),
+            v.reasons.join("; ")
+        ),
+        lines,
+    }
 }
 
 /// The human-readable summary: axes, parameters, errors (mm, mrad).
@@ -461,7 +596,8 @@ pub fn print_summary(chain: &Chain, cal: &Calibration, rep: &CalibrationReport) 
         );
         if let Some(b) = rep.bound {
             print!(
-                "; estimation bound on the validation poses: {:.3} mm vs truth, {:.3} mm vs measurements",
+                "; estimation bound ({} estimated parameters) on the validation poses: {:.3} mm vs truth, {:.3} mm vs measurements",
+                cal.estimated.len(),
                 b.vs_truth_mean_m * 1e3,
                 b.vs_measured_mean_m * 1e3
             );

@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use urdfcal::calibrate::compare::{all_methods, MethodId, MethodSpec};
+use urdfcal::calibrate::fingerprint::Fingerprints;
 use urdfcal::calibrate::report::CalibrationReport;
 use urdfcal::calibrate::study::{run_trial, run_trials, Trial};
 use urdfcal::model::patch::origin_edits;
@@ -161,7 +162,10 @@ fn single_table(t: &Trial, sigma: f64) -> String {
     ]);
     if let Some(b) = t.nonlinear_bound {
         tab.row([
-            "estimation bound, lm's parameters".to_string(),
+            match t.nonlinear_bound_params {
+                Some(k) => format!("estimation bound, lm's {k} parameters"),
+                None => "estimation bound, lm's parameters".to_string(),
+            },
             mm(b.vs_measured_mean_m),
             "".into(),
             "".into(),
@@ -242,7 +246,7 @@ fn write_method_files(
         )?;
         w(&format!("{name}.urdf"), text.as_bytes())?;
         let kf = cal.method.uses_kf().then_some(m.opts.kf);
-        let rep = CalibrationReport::new(
+        let mut rep = CalibrationReport::new(
             chain,
             cal,
             kf,
@@ -250,6 +254,16 @@ fn write_method_files(
             Some(&s.identify),
             Some(&s.validate),
         );
+        rep.urdf_file = Some(format!("{d}/nominal.urdf"));
+        rep.out_file = Some(format!("{d}/{name}.urdf"));
+        rep.fingerprint = Some(Fingerprints::new(
+            s.robot.nominal.source(),
+            chain,
+            &s.robot.nominal_params.tool(),
+            Some(&text),
+        ));
+        // `calibrate` refuses an unusable fit (exit 3) unless --force.
+        let unusable = rep.usability.as_ref().is_some_and(|u| !u.usable);
         w(
             &format!("{name}.json"),
             serde_json::to_string_pretty(&rep).expect("json").as_bytes(),
@@ -264,9 +278,15 @@ fn write_method_files(
         if m.uses_sweeps() {
             flags.push_str(&format!(" --sweeps {d}/sweeps.csv"));
         }
+        let mut note = String::new();
+        if unusable {
+            flags.push_str(" --force");
+            note = " (not usable: calibrate exits 3 and writes only with --force)".into();
+        }
+        let status = if unusable { " || [ $? -eq 3 ]" } else { "" };
         let _ = writeln!(
             cmds,
-            "# {}\nurdfcal calibrate {common} {flags} --out {d}/{name}.urdf --report {d}/{name}.json\n\
+            "# {}{note}\nurdfcal calibrate {common} {flags} --out {d}/{name}.urdf --report {d}/{name}.json{status}\n\
              urdfcal validate --urdf {d}/{name}.urdf --tip {} --report {d}/{name}.json --poses {d}/validate.csv",
             m.name,
             sim::paper::TIP

@@ -144,7 +144,7 @@ pub fn summarise(trials: &[Trial]) -> Vec<Row> {
     }
     if trials.iter().any(|t| t.nonlinear_bound.is_some()) {
         rows.push(Row {
-            name: "estimation bound (lm's parameters)".into(),
+            name: lm_bound_label(trials),
             meas: median_band(
                 &trials
                     .iter()
@@ -207,4 +207,18 @@ pub fn render(rows: &[Row], sigma: f64) -> String {
         t.render(),
         mm(noise_floor_mean(sigma))
     )
+}
+
+/// The label of lm's bound with its parameter count (a range when the trials differ,
+/// e.g. where the solution check fixed a parameter in some of them).
+fn lm_bound_label(trials: &[Trial]) -> String {
+    let ks: Vec<usize> = trials
+        .iter()
+        .filter_map(|t| t.nonlinear_bound_params)
+        .collect();
+    match (ks.iter().min(), ks.iter().max()) {
+        (Some(a), Some(b)) if a == b => format!("estimation bound (lm's {a} parameters)"),
+        (Some(a), Some(b)) => format!("estimation bound (lm's {a}-{b} parameters)"),
+        _ => "estimation bound (lm's parameters)".into(),
+    }
 }

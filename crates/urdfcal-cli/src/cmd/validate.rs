@@ -1,11 +1,12 @@
 //! `urdfcal validate`: position errors of a (calibrated) model on measured poses.
 
 use crate::common::{
-    note_ignored, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs,
+    note_ignored, write_all, CliError, CliResult, Files, Output, Robot, RobotArgs, ToolArgs,
 };
 use crate::table::Table;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
+use urdfcal::calibrate::fingerprint::chain_fingerprint;
 use urdfcal::calibrate::report::CalibrationReport;
 use urdfcal::data::PoseSet;
 use urdfcal::report::{ErrorStats, PoseErrors};
@@ -28,6 +29,9 @@ pub struct Args {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Use a --report made for another URDF or chain (by its fingerprints) anyway.
+    #[arg(long)]
+    force: bool,
 }
 
 /// Reads a `calibrate` report (a UTF-8 byte-order mark is skipped).
@@ -65,19 +69,7 @@ pub fn run(a: Args) -> CliResult {
             ));
         }
         let report = read_report(rep)?;
-        if (report.base.as_str(), report.tip.as_str()) != (chain.base_link(), chain.tip_link()) {
-            return Err(CliError::with_hint(
-                format!(
-                    "{}: the report is for the chain {} -> {}, not {} -> {}",
-                    rep.display(),
-                    report.base,
-                    report.tip,
-                    chain.base_link(),
-                    chain.tip_link()
-                ),
-                format!("pass --base {} --tip {}", report.base, report.tip),
-            ));
-        }
+        check_report(&report, rep, &r, a.force)?;
         params = report.frames_on(chain);
     }
     let names = chain.joint_names();
@@ -123,6 +115,74 @@ pub fn run(a: Args) -> CliResult {
         ])
     );
     Ok(())
+}
+
+/// A report made for another chain or URDF than `r` is refused (exit 2) unless `force`:
+/// the chain by its ends and, when the report carries fingerprints
+/// ([`urdfcal::calibrate::fingerprint`]), by its joints; the URDF must be the report's
+/// nominal or calibrated one. A report without fingerprints (older versions) is checked
+/// by its chain's ends only, with a note.
+fn check_report(report: &CalibrationReport, path: &Path, r: &Robot, force: bool) -> CliResult {
+    let chain = &r.chain;
+    let file = path.display();
+    let mut problems = Vec::new();
+    let mut hints = Vec::new();
+    if (report.base.as_str(), report.tip.as_str()) != (chain.base_link(), chain.tip_link()) {
+        problems.push(format!(
+            "the report is for the chain {} -> {}, not {} -> {}",
+            report.base,
+            report.tip,
+            chain.base_link(),
+            chain.tip_link()
+        ));
+        hints.push(format!("pass --base {} --tip {}", report.base, report.tip));
+    }
+    match &report.fingerprint {
+        Some(f) => {
+            if problems.is_empty() && f.chain != chain_fingerprint(chain) {
+                problems.push(format!(
+                    "the report's chain {} -> {} has other joints than this one's ({})",
+                    report.base,
+                    report.tip,
+                    chain.joint_names().join(", ")
+                ));
+            }
+            if !f.matches_urdf(r.urdf.source()) {
+                let made_for = match (&report.urdf_file, &report.out_file) {
+                    (Some(n), Some(o)) => format!(" (it was made for {n} and wrote {o})"),
+                    (Some(n), None) => format!(" (it was made for {n})"),
+                    _ => String::new(),
+                };
+                problems.push(format!(
+                    "{} is neither the URDF the report was made for nor the one it wrote \
+                     (their fingerprints differ){made_for}",
+                    r.urdf.file_name
+                ));
+                hints.push(
+                    "pass the --urdf the report was made for, or the one calibrate wrote".into(),
+                );
+            }
+        }
+        None => eprintln!(
+            "note: {file}: the report carries no fingerprints (an older urdfcal): \
+             it is not checked against this URDF"
+        ),
+    }
+    if problems.is_empty() {
+        return Ok(());
+    }
+    if force {
+        eprintln!(
+            "warning: {file}: {} (--force: used anyway)",
+            problems.join("; ")
+        );
+        return Ok(());
+    }
+    hints.push("--force uses the report anyway".into());
+    Err(CliError::with_hint(
+        format!("{file}: {}", problems.join("; ")),
+        hints.join("; or "),
+    ))
 }
 
 /// A table of error statistics in millimetres.

@@ -23,6 +23,10 @@
 //!   analysis; sweeps, when given, enter as axis-direction priors ([`nonlinear`]).
 //! * [`Method::Ekf`]: an extended Kalman filter over the same parameters.
 //!
+//! After a fit, [`verdict`] tests whether it is usable (its residuals against the
+//! stated noise), [`frame`] whether the measurements are in another frame than the
+//! base, and [`fingerprint`] names the URDF, chain and tool a report was made for.
+//!
 //! The filter's settings are a [`KfConfig`]: the statistically right default (`Q = 0`,
 //! `R = σ²I`, vague `P0`: the filter equals least squares and `P` is the estimate's
 //! covariance), the paper's (`P0 = Q = 1e-4 I`, `R = 1e-2 I`, SI units) or the unit mix
@@ -30,6 +34,8 @@
 
 pub mod compare;
 mod error;
+pub mod fingerprint;
+pub mod frame;
 pub mod identify;
 mod linear;
 pub mod nonlinear;
@@ -38,6 +44,7 @@ pub mod report;
 mod result;
 mod run;
 pub mod study;
+pub mod verdict;
 
 pub use crate::axis::{JointAxis, SweepFit};
 pub use crate::params::Selection;

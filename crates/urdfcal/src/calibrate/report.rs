@@ -5,8 +5,11 @@
 //! values, not keys). Fields a reader does not need may be missing from older files
 //! only where marked `#[serde(default)]`.
 
+use super::fingerprint::Fingerprints;
+use super::frame::FrameCheck;
 use super::options::KfConfig;
 use super::result::{Calibration, EkfSummary, LmSummary};
+use super::verdict::Usability;
 use crate::axis::{AxisWarning, JointAxis};
 use crate::data::PoseSet;
 use crate::model::patch::origin_edits;
@@ -186,6 +189,25 @@ pub struct CalibrationReport {
     pub lm: Option<LmSummary>,
     /// What the iterated EKF did (method `ekf`).
     pub ekf: Option<EkfSummary>,
+    /// The test of [`crate::calibrate::verdict`]: whether the fit is usable, why not, the
+    /// likely causes. `None` in reports of older versions.
+    #[serde(default)]
+    pub usability: Option<Usability>,
+    /// The rigid registration of the nominal model to the identification poses
+    /// ([`crate::calibrate::frame`]), when `calibrate` ran it.
+    #[serde(default)]
+    pub frame_check: Option<FrameCheck>,
+    /// Fingerprints of the nominal URDF, the chain, the tool point and the URDF written
+    /// ([`crate::calibrate::fingerprint`]), when the writer knew them.
+    #[serde(default)]
+    pub fingerprint: Option<Fingerprints>,
+    /// The nominal URDF's file name as given (`<embedded baxter.urdf>` for the embedded
+    /// one), when known.
+    #[serde(default)]
+    pub urdf_file: Option<String>,
+    /// The file name the calibrated URDF was written to, when one was written.
+    #[serde(default)]
+    pub out_file: Option<String>,
 }
 
 impl CalibrationReport {
@@ -346,6 +368,11 @@ impl CalibrationReport {
             identifiability,
             lm: cal.lm.clone(),
             ekf: cal.ekf.clone(),
+            usability: Some(Usability::of(chain, cal, validate, sigma_m, None)),
+            frame_check: None,
+            fingerprint: None,
+            urdf_file: None,
+            out_file: None,
         }
     }
 }

@@ -21,6 +21,8 @@ pub struct Trial {
     /// The bound for the parameters the first `lm` method without sweeps estimated,
     /// when one ran.
     pub nonlinear_bound: Option<Bound>,
+    /// How many parameters that `lm` estimated.
+    pub nonlinear_bound_params: Option<usize>,
 }
 
 /// Runs every method on one simulation ([`compare`] with the truth and the sweeps).
@@ -44,6 +46,7 @@ pub fn run_trial(sim: &Simulation, methods: &[MethodSpec], seed: u64, sigma_m: f
         bound: c.bound,
         bound_params: c.bound_params,
         nonlinear_bound: c.nonlinear_bound,
+        nonlinear_bound_params: c.nonlinear_bound_params,
     }
 }
 

@@ -1,0 +1,154 @@
+//! Is a fit usable? The test after every calibration, and the likely causes when not.
+//!
+//! **The test.** A fit is *unusable* when its residuals are far above the noise:
+//!
+//! * the residual scale `s` ([`Calibration::residual_scale`]: the weighted RMS residual
+//!   on the identification poses in units of the stated σ, ≈ 1 when model and σ are
+//!   right) exceeds [`MAX_RESIDUAL_SCALE`] = 3, or
+//! * with validation poses, their mean position error after calibration exceeds
+//!   [`MAX_FLOOR_RATIO`] = 5 times the noise floor `2σ√(2/π)` of the *stated* σ (the
+//!   file's `sigma` column, else the option), averaged over the validation poses.
+//!
+//! Both compare with the stated σ, never with the a-posteriori one (which would scale
+//! with the residuals and never refuse). A method that estimated nothing from poses
+//! (`axis`) has neither figure and is not tested.
+//!
+//! **Likely causes**, in the order [`Usability::causes`] lists them: the wrong chain or
+//! tool point; joint angles in degrees; positions in millimetres; the wrong σ; another
+//! measurement frame (first when [`crate::calibrate::frame`] detected one and the base
+//! frame was not estimated). A position-only method (`kf`, `lsq`, `axis+kf`) that fails
+//! the test keeps the URDF's orientations, which are then probably wrong: its first
+//! cause says so and names `--method lm`.
+
+use super::frame::FrameCheck;
+use super::options::Method;
+use super::result::Calibration;
+use crate::data::PoseSet;
+use crate::model::Chain;
+use crate::report::{noise_floor_mean, PoseErrors};
+use serde::{Deserialize, Serialize};
+
+/// Largest residual scale (residual RMS in units of the stated σ) of a usable fit.
+pub const MAX_RESIDUAL_SCALE: f64 = 3.0;
+
+/// Largest ratio of the validation mean error to the stated noise floor of a usable fit.
+pub const MAX_FLOOR_RATIO: f64 = 5.0;
+
+/// The outcome of the test of the module docs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Usability {
+    /// Whether the fit passed the test.
+    pub usable: bool,
+    /// The residual scale tested, when known.
+    pub residual_scale: Option<f64>,
+    /// The validation mean error after calibration (m), with validation poses.
+    pub validation_mean_m: Option<f64>,
+    /// The noise floor of the stated σ on the validation poses (m).
+    pub stated_noise_floor_m: Option<f64>,
+    /// Why the fit is unusable (empty when usable), one sentence each.
+    pub reasons: Vec<String>,
+    /// The likely causes, most likely first (empty when usable).
+    pub causes: Vec<String>,
+    /// Set by the command line when `--force` wrote the outputs of an unusable fit.
+    #[serde(default)]
+    pub forced: bool,
+}
+
+/// Whether `method` keeps the URDF's orientations (estimates positions only).
+pub fn position_only(method: Method) -> bool {
+    matches!(method, Method::Kf | Method::Lsq | Method::AxisKf)
+}
+
+impl Usability {
+    /// Tests `cal` (of `chain`) against the stated σ (`sigma_m` where the poses carry
+    /// none); `frame` is the registration check of the identification poses, if run.
+    pub fn of(
+        chain: &Chain,
+        cal: &Calibration,
+        validate: Option<&PoseSet>,
+        sigma_m: f64,
+        frame: Option<&FrameCheck>,
+    ) -> Usability {
+        let mut reasons = Vec::new();
+        if let Some(s) = cal
+            .residual_scale
+            .filter(|s| s.is_nan() || *s > MAX_RESIDUAL_SCALE)
+        {
+            reasons.push(format!(
+                "the residuals are {s:.1} times the stated σ on the identification poses \
+                 (a usable fit has at most {MAX_RESIDUAL_SCALE})"
+            ));
+        }
+        let (mut validation_mean_m, mut stated_noise_floor_m) = (None, None);
+        if let Some(v) = validate.filter(|v| !v.is_empty() && v.measured().len() == v.len()) {
+            let kin = chain.kinematics(cal.params.as_slice());
+            let mean = PoseErrors::of(&kin, v).summary().vs_measured.mean_m;
+            let floor = (0..v.len())
+                .map(|i| noise_floor_mean(v.sigma_of(i, sigma_m)))
+                .sum::<f64>()
+                / v.len() as f64;
+            if mean.is_nan() || mean > MAX_FLOOR_RATIO * floor {
+                reasons.push(format!(
+                    "the validation mean error {:.3} mm is {:.1} times the noise floor of the \
+                     stated σ ({:.3} mm; a usable fit has at most {MAX_FLOOR_RATIO} times)",
+                    mean * 1e3,
+                    mean / floor,
+                    floor * 1e3
+                ));
+            }
+            validation_mean_m = Some(mean);
+            stated_noise_floor_m = Some(floor);
+        }
+        let usable = reasons.is_empty();
+        let causes = if usable {
+            vec![]
+        } else {
+            likely_causes(cal, frame)
+        };
+        Usability {
+            usable,
+            residual_scale: cal.residual_scale,
+            validation_mean_m,
+            stated_noise_floor_m,
+            reasons,
+            causes,
+            forced: false,
+        }
+    }
+}
+
+/// The likely causes of an unusable fit, most likely first (module docs).
+fn likely_causes(cal: &Calibration, frame: Option<&FrameCheck>) -> Vec<String> {
+    let mut causes = Vec::new();
+    if position_only(cal.method) {
+        causes.push(format!(
+            "the URDF's orientations are probably wrong: '{}' estimates positions only and keeps \
+             them; use --method lm (positions, orientations and the tool point)",
+            cal.method.as_str()
+        ));
+    }
+    let other_frame = format!(
+        "the measurements are in another frame than the chain's base (a tracker, motion \
+         capture): estimate the base frame with --method lm --params {},base",
+        "positions,orientations,tool"
+    );
+    let frame_detected = frame.is_some_and(|f| f.another_frame) && !cal.base_estimated();
+    if frame_detected {
+        causes.push(format!(
+            "{other_frame} (a rigid registration of the nominal model removes {:.0} % of the RMS error)",
+            frame.map_or(0.0, |f| f.removed_fraction() * 100.0)
+        ));
+    }
+    causes.extend([
+        "the wrong chain or tool point: --base/--tip must be the links the measurements \
+         start from and the measured point is fixed to, --tool the point in the tip frame (metres)"
+            .to_string(),
+        "joint angles in degrees (files are in radians)".to_string(),
+        "positions in millimetres (files are in metres)".to_string(),
+        "the wrong σ: the poses' sigma column or --sigma-mm understates the noise".to_string(),
+    ]);
+    if !frame_detected && !cal.base_estimated() {
+        causes.push(other_frame);
+    }
+    causes
+}
