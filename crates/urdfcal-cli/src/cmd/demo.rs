@@ -281,12 +281,13 @@ fn write_method_files(
         let mut note = String::new();
         if unusable {
             flags.push_str(" --force");
-            note = " (not usable: calibrate exits 3 and writes only with --force)".into();
+            note = "# the next fit is not usable: calibrate exits 3 and writes only with --force\n"
+                .into();
         }
         let status = if unusable { " || [ $? -eq 3 ]" } else { "" };
         let _ = writeln!(
             cmds,
-            "# {}{note}\nurdfcal calibrate {common} {flags} --out {d}/{name}.urdf --report {d}/{name}.json{status}\n\
+            "{note}# {}\nurdfcal calibrate {common} {flags} --out {d}/{name}.urdf --report {d}/{name}.json{status}\n\
              urdfcal validate --urdf {d}/{name}.urdf --tip {} --report {d}/{name}.json --poses {d}/validate.csv",
             m.name,
             sim::paper::TIP

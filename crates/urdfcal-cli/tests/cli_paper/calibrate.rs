@@ -40,7 +40,7 @@ const STATS: [&str; 4] = ["mean_m", "max_m", "std_m", "rms_m"];
 #[test]
 fn validate_reproduces_the_after_numbers() {
     let sim = Sim::new(&[]);
-    for (method, tag) in [("lsq", "lsq"), ("axis+kf", "axis-kf")] {
+    for (method, tag) in [("lm", "lm"), ("axis+kf", "axis-kf")] {
         let rep = calibrate(&sim, method, tag);
         let a = urdfcal()
             .arg("validate")
@@ -97,7 +97,7 @@ fn validate_reproduces_the_after_numbers() {
 fn calibrated_urdf_differs_only_in_origin_lines() {
     let sim = Sim::new(&["--scenario", "paper-table1"]);
     for (method, tag, changed) in [
-        ("lsq", "lsq", 7),
+        ("lm", "lm", 7),
         ("axis+kf", "axis-kf", 7),
         ("axis", "axis", 7),
     ] {
@@ -204,7 +204,7 @@ fn the_report_has_every_key() {
 #[test]
 fn apply_reproduces_the_calibrated_urdf_from_the_report() {
     let sim = Sim::new(&["--scenario", "paper-table1"]);
-    for (method, tag) in [("lsq", "lsq"), ("axis+kf", "axis-kf")] {
+    for (method, tag) in [("lm", "lm"), ("axis+kf", "axis-kf")] {
         calibrate(&sim, method, tag);
         let out = sim.path(&format!("{tag}.applied.urdf"));
         urdfcal()

@@ -126,10 +126,23 @@ fn demo_prints_every_method_and_its_commands_reproduce_it() {
     assert_eq!(checked, METHODS.len());
 }
 
-/// Runs one line of commands.sh with the built binary in place of `urdfcal`.
+/// Runs one line of commands.sh with the built binary in place of `urdfcal`; a line
+/// ending in `|| [ $? -eq 3 ]` (a fit `calibrate` refuses, written with --force) must
+/// exit 3.
 fn run_line(line: &str, cwd: &Path) -> assert_cmd::assert::Assert {
+    let (line, refused) = match line.strip_suffix(" || [ $? -eq 3 ]") {
+        Some(l) => (l, true),
+        None => (line, false),
+    };
     let args: Vec<&str> = line.split_whitespace().skip(1).collect();
-    urdfcal().current_dir(cwd).args(&args).assert().success()
+    let a = urdfcal().current_dir(cwd).args(&args).assert();
+    if refused {
+        assert!(args.contains(&"--force"), "{line}");
+        a.code(3)
+            .stderr(predicates::str::contains("--force: wrote"))
+    } else {
+        a.success()
+    }
 }
 
 #[test]

@@ -169,7 +169,7 @@ fn axis_without_sweeps_has_a_hint() {
 }
 
 #[test]
-fn sweeps_default_to_axis_kf_and_poses_alone_to_kf() {
+fn the_default_method_is_lm_with_the_sweeps_as_axis_priors() {
     let sim = Sim::new(&[]);
     let a = calibrate(
         &sim,
@@ -183,11 +183,42 @@ fn sweeps_default_to_axis_kf_and_poses_alone_to_kf() {
     )
     .success();
     let v = json_of(&a);
-    assert_eq!(v["method"], "axis+kf");
+    assert_eq!(v["method"], "lm");
     assert_eq!(v["sweeps"].as_array().unwrap().len(), 7);
-    assert_eq!(v["kf"]["preset"], "statistical");
+    assert_eq!(v["lm"]["axis_priors"].as_array().unwrap().len(), 7);
+    assert!(v["kf"].is_null());
     let a = calibrate(&sim, &["--json", "--poses", &sim.s("identify.csv")]).success();
     let v = json_of(&a);
-    assert_eq!(v["method"], "kf");
+    assert_eq!(v["method"], "lm");
     assert!(v["sweeps"].as_array().unwrap().is_empty());
+    assert!(v["lm"]["axis_priors"].as_array().unwrap().is_empty());
+    // positions, orientations and the tool point; no base (the data are in the base
+    // frame) and no offsets.
+    let groups: std::collections::BTreeSet<&str> = v["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["estimated"] == true)
+        .map(|p| p["group"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        groups.into_iter().collect::<Vec<_>>(),
+        ["orientations", "positions", "tool"]
+    );
+    assert_eq!(v["frame_check"]["another_frame"], false);
+    // The paper's two-step method by name.
+    let a = calibrate(
+        &sim,
+        &[
+            "--json",
+            "--method",
+            "axis+kf",
+            "--poses",
+            &sim.s("identify.csv"),
+            "--sweeps",
+            &sim.s("sweeps.csv"),
+        ],
+    )
+    .success();
+    assert_eq!(json_of(&a)["method"], "axis+kf");
 }

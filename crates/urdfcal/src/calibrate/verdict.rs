@@ -10,8 +10,9 @@
 //!   file's `sigma` column, else the option), averaged over the validation poses.
 //!
 //! Both compare with the stated σ, never with the a-posteriori one (which would scale
-//! with the residuals and never refuse). A method that estimated nothing from poses
-//! (`axis`) has neither figure and is not tested.
+//! with the residuals and never refuse). The method `axis` fits no poses (it corrects
+//! orientations only and leaves the positions nominal by design: the first step of
+//! `axis+kf`) and is not tested.
 //!
 //! **Likely causes**, in the order [`Usability::causes`] lists them: the wrong chain or
 //! tool point; joint angles in degrees; positions in millimetres; the wrong σ; another
@@ -70,9 +71,10 @@ impl Usability {
         frame: Option<&FrameCheck>,
     ) -> Usability {
         let mut reasons = Vec::new();
+        let tested = cal.method != Method::Axis;
         if let Some(s) = cal
             .residual_scale
-            .filter(|s| s.is_nan() || *s > MAX_RESIDUAL_SCALE)
+            .filter(|s| tested && (s.is_nan() || *s > MAX_RESIDUAL_SCALE))
         {
             reasons.push(format!(
                 "the residuals are {s:.1} times the stated σ on the identification poses \
@@ -87,7 +89,7 @@ impl Usability {
                 .map(|i| noise_floor_mean(v.sigma_of(i, sigma_m)))
                 .sum::<f64>()
                 / v.len() as f64;
-            if mean.is_nan() || mean > MAX_FLOOR_RATIO * floor {
+            if tested && (mean.is_nan() || mean > MAX_FLOOR_RATIO * floor) {
                 reasons.push(format!(
                     "the validation mean error {:.3} mm is {:.1} times the noise floor of the \
                      stated σ ({:.3} mm; a usable fit has at most {MAX_FLOOR_RATIO} times)",
