@@ -267,7 +267,14 @@ pub fn run(a: Args) -> CliResult {
         poses.as_ref(),
         validate.as_ref(),
     );
-    let verdict = Usability::of(chain, &cal, validate.as_ref(), opts.sigma_m, frame.as_ref());
+    let verdict = Usability::of(
+        chain,
+        &cal,
+        poses.as_ref(),
+        validate.as_ref(),
+        opts.sigma_m,
+        frame.as_ref(),
+    );
     let refused = !verdict.usable;
     let writes = !refused || a.force;
     report.usability = Some(Usability {

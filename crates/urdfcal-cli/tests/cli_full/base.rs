@@ -162,7 +162,7 @@ fn base_registration_recovers_the_tracker_frame_and_validate_uses_it() {
         &sim,
         "identify_tracker.csv",
         Some("validate_tracker.csv"),
-        &["--method", "lm", "--params", "positions,tool"],
+        &["--method", "lm", "--params", "positions,tool", "--force"],
         "no-base-positions",
     );
     assert!(pt["base_frame"].is_null());

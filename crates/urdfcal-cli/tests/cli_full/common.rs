@@ -20,7 +20,8 @@ pub const TABLE3: [&str; 4] = ["--n-identify", "60", "--n-validate", "60"];
 
 /// `calibrate` on the simulated robot with poses `poses` (a file in the folder), the
 /// held-out `validate` and extra `args`; writes `<tag>.urdf` and `<tag>.json`. Returns
-/// the report and stdout.
+/// the report and stdout. With `--force` among `args` the fit must be one `calibrate`
+/// refuses (exit 3), written anyway.
 pub fn calibrate(
     sim: &Sim,
     poses: &str,
@@ -42,8 +43,15 @@ pub fn calibrate(
         .arg(sim.path(&format!("{tag}.urdf")))
         .arg("--report")
         .arg(sim.path(&format!("{tag}.json")))
-        .assert()
-        .success();
+        .assert();
+    // A fit the caller knows to be unusable is written with --force and exits 3.
+    let a = if args.contains(&"--force") {
+        a.code(3)
+            .stderr(predicates::str::contains("is not usable"))
+            .stderr(predicates::str::contains("--force: wrote"))
+    } else {
+        a.success()
+    };
     let rep = serde_json::from_str(&text(&sim.path(&format!("{tag}.json")))).unwrap();
     (rep, stdout_of(&a))
 }

@@ -154,7 +154,7 @@ fn lm_on_table1_fixes_what_the_data_do_not_see_and_beats_the_position_only_metho
             &sim,
             "identify.csv",
             Some("validate.csv"),
-            &["--method", m],
+            &["--method", m, "--force"],
             m,
         );
         let e = after(&r, "validate", "vs_truth", "mean_m");
@@ -185,7 +185,7 @@ fn params_groups_are_checked_and_select_what_is_estimated() {
         &sim,
         "identify.csv",
         None,
-        &["--method", "lm", "--params", "positions,tool"],
+        &["--method", "lm", "--params", "positions,tool", "--force"],
         "pt",
     );
     for p in rep["parameters"].as_array().unwrap() {
@@ -243,7 +243,7 @@ fn too_few_poses_say_how_many_are_needed() {
         &sim,
         "six.csv",
         None,
-        &["--method", "lm", "--params", "positions,tool"],
+        &["--method", "lm", "--params", "positions,tool", "--force"],
         "six",
     );
 }
@@ -320,13 +320,13 @@ fn apply_and_validate_rederive_the_lm_outputs_from_the_report() {
         ("lm", "positions,orientations,tool"),
         ("lm-offsets", "positions,offsets,tool"),
     ] {
-        let (rep, _) = calibrate(
-            &sim,
-            "identify.csv",
-            Some("validate.csv"),
-            &["--method", "lm", "--params", params],
-            tag,
-        );
+        // Offsets without orientations leave Table 1's tilts unfitted: an unusable fit
+        // (exit 3), written with --force.
+        let mut args = vec!["--method", "lm", "--params", params];
+        if tag == "lm-offsets" {
+            args.push("--force");
+        }
+        let (rep, _) = calibrate(&sim, "identify.csv", Some("validate.csv"), &args, tag);
         let applied = sim.path(&format!("{tag}.applied.urdf"));
         urdfcal()
             .arg("apply")

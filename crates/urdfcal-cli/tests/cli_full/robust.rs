@@ -48,7 +48,9 @@ fn robust_losses_name_the_bad_lines_and_beat_plain_least_squares() {
         &sim,
         &lf,
         Some("validate.csv"),
-        &["--method", "lm"],
+        // Five poses 30σ off: plain least squares is refused (exit 3), written with
+        // --force; the robust fits below pass on their median-based residual scale.
+        &["--method", "lm", "--force"],
         "plain",
     );
     assert!(plain["lm"]["downweighted"].as_array().unwrap().is_empty());

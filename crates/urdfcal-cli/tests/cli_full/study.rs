@@ -31,8 +31,22 @@ fn check_rows(js: &Value, what: &str, positions: usize) {
     let names: Vec<&str> = rows.iter().map(|r| r["name"].as_str().unwrap()).collect();
     let mut want = vec!["nominal (before)".to_string()];
     want.extend(all_methods(1e-3).into_iter().map(|m| m.name));
-    want.push("estimation bound (lm's parameters)".into());
+    want.push("estimation bound (lm's K parameters)".into());
     want.push(format!("estimation bound (paper's {positions} positions)"));
+    // lm's bound carries its parameter count (a range when the trials differ).
+    let lm_row = names.len() - 2;
+    let count = names[lm_row]
+        .strip_prefix("estimation bound (lm's ")
+        .and_then(|r| r.strip_suffix(" parameters)"))
+        .unwrap_or_else(|| panic!("{what}: {}", names[lm_row]));
+    assert!(
+        count
+            .split('-')
+            .all(|k| k.parse::<usize>().is_ok_and(|k| k > positions)),
+        "{what}: {count}"
+    );
+    let mut names: Vec<String> = names.iter().map(|n| n.to_string()).collect();
+    names[lm_row] = "estimation bound (lm's K parameters)".into();
     assert_eq!(names, want, "{what}");
     for r in rows {
         for key in ["vs_measured_mean_m", "vs_truth_mean_m"] {

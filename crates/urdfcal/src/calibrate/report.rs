@@ -368,7 +368,7 @@ impl CalibrationReport {
             identifiability,
             lm: cal.lm.clone(),
             ekf: cal.ekf.clone(),
-            usability: Some(Usability::of(chain, cal, validate, sigma_m, None)),
+            usability: Some(Usability::of(chain, cal, identify, validate, sigma_m, None)),
             frame_check: None,
             fingerprint: None,
             urdf_file: None,

@@ -9,6 +9,12 @@
 //!   [`MAX_FLOOR_RATIO`] = 5 times the noise floor `2σ√(2/π)` of the *stated* σ (the
 //!   file's `sigma` column, else the option), averaged over the validation poses.
 //!
+//! A robust fit (`--robust`: [`crate::estimate::lm::Loss`] other than none) is meant to
+//! ignore outliers, so its residual scale is the robust one: the median of
+//! `‖p_i − z_i‖ / σ_i` over the identification poses divided by [`CHI3_MEDIAN`] =
+//! 1.5382, the median of `‖r‖` for a 3-D standard normal `r` (√ of the χ²₃ median
+//! 2.3660), which is ≈ 1 when σ is right whatever a minority of outliers does.
+//!
 //! Both compare with the stated σ, never with the a-posteriori one (which would scale
 //! with the residuals and never refuse). The method `axis` fits no poses (it corrects
 //! orientations only and leaves the positions nominal by design: the first step of
@@ -25,12 +31,16 @@ use super::frame::FrameCheck;
 use super::options::Method;
 use super::result::Calibration;
 use crate::data::PoseSet;
+use crate::estimate::lm::Loss;
 use crate::model::Chain;
 use crate::report::{noise_floor_mean, PoseErrors};
 use serde::{Deserialize, Serialize};
 
 /// Largest residual scale (residual RMS in units of the stated σ) of a usable fit.
 pub const MAX_RESIDUAL_SCALE: f64 = 3.0;
+
+/// The median of `‖r‖` for `r` a 3-D standard normal vector: `√(χ²₃ median)`.
+pub const CHI3_MEDIAN: f64 = 1.538_172;
 
 /// Largest ratio of the validation mean error to the stated noise floor of a usable fit.
 pub const MAX_FLOOR_RATIO: f64 = 5.0;
@@ -40,8 +50,11 @@ pub const MAX_FLOOR_RATIO: f64 = 5.0;
 pub struct Usability {
     /// Whether the fit passed the test.
     pub usable: bool,
-    /// The residual scale tested, when known.
+    /// The residual scale tested, when known (the robust one for a robust fit).
     pub residual_scale: Option<f64>,
+    /// Whether that is the robust (median-based) scale of the module docs.
+    #[serde(default)]
+    pub robust_scale: bool,
     /// The validation mean error after calibration (m), with validation poses.
     pub validation_mean_m: Option<f64>,
     /// The noise floor of the stated σ on the validation poses (m).
@@ -61,21 +74,25 @@ pub fn position_only(method: Method) -> bool {
 }
 
 impl Usability {
-    /// Tests `cal` (of `chain`) against the stated σ (`sigma_m` where the poses carry
-    /// none); `frame` is the registration check of the identification poses, if run.
+    /// Tests `cal` (of `chain`, fitted to `identify`) against the stated σ (`sigma_m`
+    /// where the poses carry none); `frame` is the registration check of the
+    /// identification poses, if run.
     pub fn of(
         chain: &Chain,
         cal: &Calibration,
+        identify: Option<&PoseSet>,
         validate: Option<&PoseSet>,
         sigma_m: f64,
         frame: Option<&FrameCheck>,
     ) -> Usability {
         let mut reasons = Vec::new();
         let tested = cal.method != Method::Axis;
-        if let Some(s) = cal
-            .residual_scale
-            .filter(|s| tested && (s.is_nan() || *s > MAX_RESIDUAL_SCALE))
-        {
+        let robust = cal.lm.as_ref().is_some_and(|l| l.loss != Loss::None);
+        let scale = match identify {
+            Some(p) if robust => robust_scale(chain, cal, p, sigma_m),
+            _ => cal.residual_scale,
+        };
+        if let Some(s) = scale.filter(|s| tested && (s.is_nan() || *s > MAX_RESIDUAL_SCALE)) {
             reasons.push(format!(
                 "the residuals are {s:.1} times the stated σ on the identification poses \
                  (a usable fit has at most {MAX_RESIDUAL_SCALE})"
@@ -109,7 +126,8 @@ impl Usability {
         };
         Usability {
             usable,
-            residual_scale: cal.residual_scale,
+            residual_scale: scale,
+            robust_scale: robust && scale.is_some(),
             validation_mean_m,
             stated_noise_floor_m,
             reasons,
@@ -117,6 +135,28 @@ impl Usability {
             forced: false,
         }
     }
+}
+
+/// `median_i ‖p_i − z_i‖/σ_i / CHI3_MEDIAN` at the estimate (module docs).
+fn robust_scale(chain: &Chain, cal: &Calibration, poses: &PoseSet, sigma_m: f64) -> Option<f64> {
+    if poses.is_empty() || poses.measured().len() != poses.len() {
+        return None;
+    }
+    let kin = chain.kinematics(cal.params.as_slice());
+    let mut u: Vec<f64> = (0..poses.len())
+        .map(|i| {
+            (kin.tool_position(poses.joints(i)) - poses.measured()[i]).norm()
+                / poses.sigma_of(i, sigma_m)
+        })
+        .collect();
+    u.sort_by(f64::total_cmp);
+    let n = u.len();
+    let median = if n % 2 == 1 {
+        u[n / 2]
+    } else {
+        0.5 * (u[n / 2 - 1] + u[n / 2])
+    };
+    Some(median / CHI3_MEDIAN)
 }
 
 /// The likely causes of an unusable fit, most likely first (module docs).
@@ -153,4 +193,23 @@ fn likely_causes(cal: &Calibration, frame: Option<&FrameCheck>) -> Vec<String> {
         causes.push(other_frame);
     }
     causes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chi3_median_halves_the_chi_distribution() {
+        // ∫₀^m √(2/π) r² e^{−r²/2} dr = ½ (Simpson's rule, 2000 intervals).
+        let f = |r: f64| (2.0 / std::f64::consts::PI).sqrt() * r * r * (-r * r / 2.0).exp();
+        let (n, m) = (2000, CHI3_MEDIAN);
+        let h = m / n as f64;
+        let mut s = f(0.0) + f(m);
+        for k in 1..n {
+            s += f(k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        let p = s * h / 3.0;
+        assert!((p - 0.5).abs() < 1e-6, "{p}");
+    }
 }
