@@ -24,6 +24,8 @@ mod common;
 mod compare;
 #[path = "cli_full/lm.rs"]
 mod lm;
+#[path = "cli_full/refuse.rs"]
+mod refuse;
 #[path = "cli_full/robust.rs"]
 mod robust;
 #[path = "cli_full/study.rs"]
