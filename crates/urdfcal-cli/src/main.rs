@@ -1,7 +1,8 @@
 //! `urdfcal`: calibrate the kinematics of a robot arm described by a ROS URDF file.
 //!
 //! Exit codes: 0 success, 2 bad usage or bad input (the message names what is wrong,
-//! with a `hint:` line where the fix is known), 1 internal failure.
+//! with a `hint:` line where the fix is known), 3 a fit `calibrate` refuses as unusable
+//! (written only with `--force`, which still exits 3), 1 internal failure.
 
 mod cmd;
 mod common;
