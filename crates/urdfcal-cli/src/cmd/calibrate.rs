@@ -399,7 +399,7 @@ fn refusal(v: &Usability, a: &Args, method: Method) -> CliError {
         ));
     } else {
         lines.push(format!(
-            "note: nothing was written (not {}{}); --force writes them anyway (and still exits 3)",
+            "note: nothing was written (not {}{}); --force writes the outputs anyway (and still exits 3)",
             a.out.display(),
             a.report
                 .as_ref()

@@ -141,27 +141,24 @@ fn joint_angles_in_degrees_are_refused() {
     urdfcal_code_in(&sim, &strs(&args), &[2, 3], "degrees");
 }
 
+/// `calibrate` with `args` exits with one of `codes`, says `word`, writes nothing and
+/// leaves every file as it was.
 fn urdfcal_code_in(sim: &Sim, args: &[&str], codes: &[i32], word: &str) -> String {
-    for &code in codes {
-        let before = snapshot(sim);
-        let out = urdfcal()
-            .arg("calibrate")
-            .args(args)
-            .arg("--out")
-            .arg(sim.path("out.urdf"))
-            .output()
-            .unwrap();
-        assert_eq!(snapshot(sim), before, "files changed");
-        let got = out.status.code().unwrap();
-        if got == code {
-            let err = String::from_utf8_lossy(&out.stderr).to_string();
-            assert!(err.contains(word), "{err}");
-            assert!(!sim.path("out.urdf").exists());
-            return err;
-        }
-        assert!(codes.contains(&got), "exit {got}");
-    }
-    unreachable!()
+    let before = snapshot(sim);
+    let out = urdfcal()
+        .arg("calibrate")
+        .args(args)
+        .arg("--out")
+        .arg(sim.path("out.urdf"))
+        .output()
+        .unwrap();
+    assert_eq!(snapshot(sim), before, "files changed");
+    assert!(!sim.path("out.urdf").exists());
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    let code = out.status.code().unwrap();
+    assert!(codes.contains(&code), "exit {code}: {err}");
+    assert!(err.contains(word), "{err}");
+    err
 }
 
 #[test]
