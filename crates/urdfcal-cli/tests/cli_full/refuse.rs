@@ -466,3 +466,38 @@ fn a_tracker_frame_2m_and_30_degrees_away_goes_into_the_base_estimate_noisy() {
     eprintln!("residual scale {s}, validate vs measured mean {m:e}");
     assert!(m < 1.8e-3, "{m}");
 }
+
+#[test]
+fn a_tracker_frame_without_the_base_group_is_named() {
+    let sim = Sim::new(&TABLE3);
+    to_tracker(&sim, "identify.csv", "id_tracker.csv");
+    let run = |extra: &[&str]| {
+        let mut args = sim.robot();
+        args.extend(["--poses".into(), sim.s("id_tracker.csv")]);
+        args.extend(extra.iter().map(|s| s.to_string()));
+        args
+    };
+    // --params without base: the fit absorbs the frame into the URDF, with a warning.
+    let args = run(&["--params", "positions,orientations,tool"]);
+    let err = refused(&sim, &strs(&args), 0, true);
+    assert!(err.contains("warning: the measurements look like they are in another frame"));
+    assert!(err.contains("hint: add base to --params"), "{err}");
+    // A position-only method cannot follow it: refused, the frame named first.
+    let args = run(&["--method", "kf"]);
+    let err = refused(&sim, &strs(&args), 3, false);
+    assert!(err.contains("hint: use --method lm"), "{err}");
+    let first = err
+        .lines()
+        .find(|l| l.trim_start().starts_with("1. "))
+        .unwrap();
+    assert!(first.contains("orientations are probably wrong"), "{first}");
+    let second = err
+        .lines()
+        .find(|l| l.trim_start().starts_with("2. "))
+        .unwrap();
+    assert!(second.contains("another frame"), "{second}");
+    assert!(
+        second.contains("registration of the nominal model removes"),
+        "{second}"
+    );
+}
