@@ -144,7 +144,7 @@ pub struct RobotArgs {
 pub struct ToolArgs {
     /// Tool point in the tip link frame, metres, e.g. `0.003,0.004,0.162` or
     /// `-0.01,0,0.1`. Default: 0,0,0.
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_tool, allow_hyphen_values = true)]
     pub tool: Option<[f64; 3]>,
 }
 
@@ -152,6 +152,19 @@ impl ToolArgs {
     pub fn point(&self) -> nalgebra::Vector3<f64> {
         let t = self.tool.unwrap_or([0.0; 3]);
         nalgebra::Vector3::new(t[0], t[1], t[2])
+    }
+}
+
+/// [`parse_vec3`] within the plausibility limit of [`crate::checks::MAX_COORD_M`].
+pub fn parse_tool(s: &str) -> Result<[f64; 3], String> {
+    let v = parse_vec3(s)?;
+    match crate::checks::tool(&v) {
+        Ok(()) => Ok(v),
+        Err(CliError::Input { message, hint }) => Err(match hint {
+            Some(h) => format!("{message} (hint: {h})"),
+            None => message,
+        }),
+        Err(CliError::Internal(e)) => Err(e.to_string()),
     }
 }
 
@@ -187,7 +200,11 @@ impl RobotArgs {
     pub fn load_urdf(&self) -> CliResult<Urdf> {
         match &self.urdf {
             None => Ok(Urdf::baxter()),
-            Some(p) => Ok(Urdf::from_file(p)?),
+            Some(p) => {
+                let urdf = Urdf::from_file(p)?;
+                crate::checks::urdf(&urdf)?;
+                Ok(urdf)
+            }
         }
     }
 
@@ -206,7 +223,7 @@ impl RobotArgs {
             (None, false) => {
                 let roots = urdf.root_links();
                 match roots.as_slice() {
-                    [r] => r.to_string(),
+                    [r] => below_free_joints(urdf, r),
                     _ => {
                         return Err(CliError::with_hint(
                             format!(
@@ -243,6 +260,31 @@ impl RobotArgs {
             }
         };
         Ok((base, tip))
+    }
+}
+
+/// The default base below root link `root`: while the root's only joint is floating or
+/// planar (a mobile base, a free-flying body: no calibrated chain can contain it), its
+/// child link, with a note naming the joint.
+fn below_free_joints(urdf: &Urdf, root: &str) -> String {
+    use urdfcal::urdf::JointKind;
+    let mut base = root.to_string();
+    loop {
+        let children: Vec<_> = urdf.child_joints(&base).collect();
+        match children.as_slice() {
+            [j] if matches!(j.kind, JointKind::Floating | JointKind::Planar) => {
+                eprintln!(
+                    "note: {}: the root joint '{}' is {}: the chain starts at its child '{}' \
+                     (choose another with --base)",
+                    urdf.file_name,
+                    j.name,
+                    j.kind.as_str(),
+                    j.child
+                );
+                base = j.child.clone();
+            }
+            _ => return base,
+        }
     }
 }
 
@@ -289,6 +331,16 @@ fn chain_error(urdf: &Urdf, base: &str, e: urdfcal::model::ChainError) -> CliErr
         ChainError::NoPath { reachable, .. } if reachable.is_empty() => Some(format!(
             "no link hangs below the base '{base}': choose another --base"
         )),
+        ChainError::UnsupportedJoint { joint, .. } => {
+            let below = urdf
+                .joint(joint)
+                .map(|j| j.child.clone())
+                .unwrap_or_default();
+            Some(format!(
+                "a chain cannot contain the {} joint '{joint}': start it below, with --base {below}",
+                urdf.joint(joint).map_or("floating", |j| j.kind.as_str())
+            ))
+        }
         ChainError::NoPath { .. } => Some(format!(
             "choose --tip among the links reachable from '{base}' (listed above)"
         )),
@@ -636,6 +688,31 @@ fn create_new(name: impl Fn(u32) -> PathBuf) -> std::io::Result<(PathBuf, std::f
 /// Reports ignored CSV columns once on stderr.
 pub fn note_ignored(file: &str, columns: &[String]) {
     if !columns.is_empty() {
-        eprintln!("note: {file}: ignoring column(s) {}", columns.join(", "));
+        eprintln!("note: {file}: ignoring column(s) {}", short_list(columns));
+    }
+}
+
+/// At most this many items are listed in a note.
+const MAX_NOTED: usize = 10;
+
+/// `a, b, c` with at most [`MAX_NOTED`] items (each shortened by
+/// [`urdfcal::show::short_text`] when long), then "... and N more".
+pub fn short_list(items: &[String]) -> String {
+    let shown: Vec<String> = items
+        .iter()
+        .take(MAX_NOTED)
+        .map(|c| {
+            if c.chars().count() > urdfcal::show::MAX_SHOWN_CHARS {
+                urdfcal::show::short_text(c)
+            } else {
+                c.clone()
+            }
+        })
+        .collect();
+    let more = items.len().saturating_sub(MAX_NOTED);
+    if more > 0 {
+        format!("{} ... and {more} more", shown.join(", "))
+    } else {
+        shown.join(", ")
     }
 }

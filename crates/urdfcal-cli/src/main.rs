@@ -3,8 +3,10 @@
 //! Exit codes: 0 success, 2 bad usage or bad input (the message names what is wrong,
 //! with a `hint:` line where the fix is known), 1 internal failure.
 
+mod checks;
 mod cmd;
 mod common;
+mod json;
 mod table;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};

@@ -59,6 +59,7 @@ pub mod params;
 pub mod problem;
 pub mod report;
 pub mod robots;
+pub mod show;
 pub mod sim;
 pub mod urdf;
 

@@ -38,14 +38,20 @@ pub fn run(a: Args) -> CliResult {
     let file = a.corrections.display().to_string();
     let text = std::fs::read_to_string(&a.corrections)
         .map_err(|e| CliError::input(format!("{file}: cannot read: {e}")))?;
-    let corr = match report_origins(&text) {
+    let hint = r#"expected {"origins": {"<joint name>": {"xyz": [x, y, z], "rpy": [r, p, y]}}}"#;
+    let value = crate::json::parse(&file, &text, hint)?;
+    if let Some(origins) = value.get("origins") {
+        crate::json::check_origins(&file, origins)?;
+    }
+    let corr: Corrections = match report_origins(&value) {
         Some(origins) => serde_json::from_value(origins).map_err(|e| {
             CliError::with_hint(
                 format!("{file}: key 'origins': {e}"),
                 r#"expected "origins": {"<joint name>": {"xyz": [x, y, z], "rpy": [r, p, y]}}"#,
             )
         })?,
-        None => strict(&text, &file)?,
+        None => serde_json::from_value(value)
+            .map_err(|e| CliError::with_hint(format!("{file}: {e}"), hint))?,
     };
     let edits = corr.edits(&urdf)?;
     let out = patch(&urdf, &edits)?;
@@ -63,24 +69,11 @@ pub fn run(a: Args) -> CliResult {
 }
 
 /// The `origins` key of a JSON object that has other keys too (a `calibrate --report`
-/// or a `simulate` truth.json): `{"origins": ...}` alone, as a corrections file.
-fn report_origins(text: &str) -> Option<serde_json::Value> {
-    let v: serde_json::Value = serde_json::from_str(text).ok()?;
+/// or a `simulate` truth.json): `{"origins": ...}` alone, as a corrections file. A
+/// corrections file proper (`None`) is read strictly: unknown keys are errors (typos
+/// must not pass silently).
+fn report_origins(v: &serde_json::Value) -> Option<serde_json::Value> {
     let obj = v.as_object()?;
     let origins = obj.get("origins")?;
     (obj.len() > 1).then(|| serde_json::json!({ "origins": origins }))
-}
-
-/// A corrections file proper: unknown keys are errors (typos must not pass silently).
-fn strict(text: &str, file: &str) -> CliResult<Corrections> {
-    serde_json::from_str(text).map_err(|e| {
-        // serde_json's message ends with " at line L column C": say it once, up front.
-        let full = e.to_string();
-        let suffix = format!(" at line {} column {}", e.line(), e.column());
-        let what = full.strip_suffix(&suffix).unwrap_or(&full);
-        CliError::with_hint(
-            format!("{file}:{}:{}: {what}", e.line(), e.column()),
-            r#"expected {"origins": {"<joint name>": {"xyz": [x, y, z], "rpy": [r, p, y]}}}"#,
-        )
-    })
 }

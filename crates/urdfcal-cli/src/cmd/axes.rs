@@ -39,6 +39,7 @@ pub fn run(a: Args) -> CliResult {
     let names: Option<Vec<&str>> = robot.as_ref().map(|r| r.chain.joint_names());
     let set = SweepSet::from_path(&a.sweeps, names.as_deref())?;
     note_ignored(&set.file, &set.ignored_columns);
+    crate::checks::sweep_joint_values(&set, "--sweeps")?;
     let mut rows = Vec::new();
     for s in &set.sweeps {
         let fit = fit_axis(&s.points, Some(&s.angles), &opts).map_err(|e| {

@@ -70,12 +70,9 @@ pub struct EstimateArgs {
 
 impl EstimateArgs {
     pub fn options(&self, method: Method) -> CliResult<CalibrateOptions> {
-        if !(self.sigma_mm.is_finite() && self.sigma_mm > 0.0) {
-            return Err(CliError::input(format!(
-                "--sigma-mm must be positive, got {}",
-                self.sigma_mm
-            )));
-        }
+        self.check_applies(method)?;
+        let sigma_m =
+            urdfcal::data::sigma_floored(crate::checks::sigma_mm("--sigma-mm", self.sigma_mm)?);
         for (name, v) in [
             ("--kf-p0", self.kf_p0),
             ("--kf-q", self.kf_q),
@@ -84,8 +81,17 @@ impl EstimateArgs {
             if let Some(v) = v {
                 if !(v.is_finite() && v >= 0.0) {
                     return Err(CliError::input(format!(
-                        "{name} must be a non-negative number (m²), got {v}"
+                        "{name} must be a non-negative number (m²), got {}",
+                        urdfcal::show::fmt_num(v)
                     )));
+                }
+                if name == "--kf-r" && v == 0.0 {
+                    return Err(CliError::with_hint(
+                        "--kf-r must be positive (m²), got 0: the filter needs a measurement \
+                         covariance R > 0",
+                        "--kf-r is the filter's R in m² (1e-6 for 1 mm per axis); leave --kf-r \
+                         out to use R = σ² from the poses' sigma column or --sigma-mm",
+                    ));
                 }
             }
         }
@@ -97,7 +103,7 @@ impl EstimateArgs {
                 q: self.kf_q,
                 r: self.kf_r,
             },
-            sigma_m: self.sigma_mm * 1e-3,
+            sigma_m,
             sigma_fixed: self.sigma_fixed,
             ..CalibrateOptions::default()
         };
@@ -190,6 +196,7 @@ pub fn run(a: Args) -> CliResult {
         .transpose()?;
     if let Some(p) = &poses {
         note_ignored(p.file(), p.ignored_columns());
+        crate::checks::joint_values(p, "--poses")?;
     }
     if method.needs_poses() && poses.is_none() {
         return Err(CliError::with_hint(
@@ -210,12 +217,16 @@ pub fn run(a: Args) -> CliResult {
         .transpose()?;
     if let Some(s) = &sweeps {
         note_ignored(&s.file, &s.ignored_columns);
+        crate::checks::sweep_joint_values(s, "--sweeps")?;
     }
     let validate = a
         .validate
         .as_ref()
         .map(|p| PoseSet::from_path(p, &names))
         .transpose()?;
+    if let Some(v) = &validate {
+        crate::checks::joint_values(v, "--validate")?;
+    }
     let nominal = chain.nominal_params(a.tool.point());
     let cal = calibrate(chain, &nominal, poses.as_ref(), sweeps.as_ref(), &opts)?;
     let edits = origin_edits(chain, &cal.nominal, &cal.params);

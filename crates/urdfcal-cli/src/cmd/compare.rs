@@ -43,13 +43,12 @@ pub fn run(a: Args) -> CliResult {
         .as_ref()
         .map(|p| SweepSet::from_path(p, Some(&names)))
         .transpose()?;
-    if !(a.sigma_mm.is_finite() && a.sigma_mm > 0.0) {
-        return Err(CliError::input(format!(
-            "--sigma-mm must be positive, got {}",
-            a.sigma_mm
-        )));
+    crate::checks::joint_values(&poses, "--poses")?;
+    crate::checks::joint_values(&validate, "--validate")?;
+    if let Some(s) = &sweeps {
+        crate::checks::sweep_joint_values(s, "--sweeps")?;
     }
-    let sigma = a.sigma_mm * 1e-3;
+    let sigma = urdfcal::data::sigma_floored(crate::checks::sigma_mm("--sigma-mm", a.sigma_mm)?);
     let nominal = chain.nominal_params(a.tool.point());
     let c = compare(
         chain,

@@ -35,6 +35,7 @@ pub fn run(a: Args) -> CliResult {
         .map_err(|e| CliError::input(format!("{file}: cannot open: {e}")))?;
     let set = PoseSet::read_joints(std::io::BufReader::new(f), &file, &names)?;
     note_ignored(&file, set.ignored_columns());
+    crate::checks::joint_values(&set, "--joints")?;
     let kin = r
         .chain
         .kinematics(r.chain.nominal_params(a.tool.point()).as_slice());

@@ -75,8 +75,19 @@ pub fn run(a: Args) -> CliResult {
     println!("robot '{}' ({})", r.urdf.name, r.urdf.file_name);
     println!("\nlink tree:");
     print!("{}", render_tree(&tree));
+    // Fixed joints before a movable joint are folded into its origin; those after the
+    // last movable joint only carry the tip frame (and the tool point) along.
+    let last = chain.dof().checked_sub(1);
+    let after = chain
+        .links()
+        .iter()
+        .filter(|l| l.after_joint == last)
+        .count()
+        .saturating_sub(1);
+    let folded = chain.fixed_joints().len().saturating_sub(after);
     println!(
-        "\nchain {} -> {}: {} movable joints, {} fixed joints folded in",
+        "\nchain {} -> {}: {} movable joints, {} fixed joints ({folded} folded into the next \
+         joint's origin, {after} after the last movable joint, up to the tip)",
         chain.base_link(),
         chain.tip_link(),
         chain.dof(),

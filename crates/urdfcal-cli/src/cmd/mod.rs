@@ -1,4 +1,5 @@
 //! One module per subcommand.
+mod applies;
 pub mod apply;
 pub mod axes;
 pub mod calibrate;

@@ -58,12 +58,9 @@ impl SimArgs {
             ("--noise-mm", self.noise_mm),
             ("--tracker-noise-mm", self.tracker_noise_mm),
             ("--flex-noise-mm", self.flex_noise_mm),
+            ("--sigma-pos-mm", self.sigma_pos_mm),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(CliError::input(format!(
-                    "{name} must be a non-negative number, got {v}"
-                )));
-            }
+            crate::checks::sigma_mm(name, v)?;
         }
         Ok(SimOptions {
             n_identify: self.n_identify,

@@ -35,17 +35,10 @@ pub fn read_report(path: &Path) -> CliResult<CalibrationReport> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::input(format!("{file}: cannot read: {e}")))?;
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    serde_json::from_str(text).map_err(|e| {
-        CliError::with_hint(
-            format!(
-                "{file}:{}:{}: not a calibrate report: {e}",
-                e.line(),
-                e.column()
-            ),
-            "pass a report written by `urdfcal calibrate --report`",
-        )
-    })
+    let hint = "pass a report written by `urdfcal calibrate --report`";
+    let value = crate::json::parse(&file, &text, hint)?;
+    serde_json::from_value(value)
+        .map_err(|e| CliError::with_hint(format!("{file}: not a calibrate report: {e}"), hint))
 }
 
 pub fn run(a: Args) -> CliResult {
@@ -82,6 +75,7 @@ pub fn run(a: Args) -> CliResult {
     }
     let names = chain.joint_names();
     let poses = PoseSet::from_path(&a.poses, &names)?;
+    crate::checks::joint_values(&poses, "--poses")?;
     note_ignored(poses.file(), poses.ignored_columns());
     let kin = chain.kinematics(params.as_slice());
     let errs = PoseErrors::of(&kin, &poses);

@@ -8,7 +8,10 @@ use crate::axis::{fit_sweeps, orient_joints};
 use crate::data::{PoseSet, SweepSet};
 use crate::estimate::{kf, lsq};
 use crate::model::Chain;
+use crate::params::identifiability::IdentOptions;
 use crate::params::scheme::paper_scheme;
+use crate::params::selection::scaled_rank;
+use crate::params::SelectError;
 use crate::problem::linear::linear_system;
 
 /// The axis method: fits every sweep and corrects the orientations in `out.params`.
@@ -44,6 +47,7 @@ pub(super) fn positions(
         });
     }
     let params = &out.params;
+    check_rank(chain, params, &selected, poses)?;
     let (estimate, covariance) = match opts.method {
         Method::Lsq => {
             let sys = linear_system(chain, params, &selected, poses, Some(opts.sigma_m))?;
@@ -79,5 +83,34 @@ pub(super) fn positions(
     out.params = out.params.with_selected(&selected, estimate.as_slice());
     out.estimated = selected;
     out.covariance = covariance;
+    Ok(())
+}
+
+/// Refuses poses that do not determine every selected position, the way `lm` and `ekf`
+/// do ([`SelectError::InsufficientPoses`], naming the file and what to measure): the
+/// paper's identifiable positions are structurally identifiable, so the data must reach
+/// full rank (the column-scaled rank of [`crate::params::scaled_rank`], with the
+/// identifiability analysis' default tolerance). Without this check the Kalman filter
+/// would return its prior on the unseen directions (standard errors of a metre).
+fn check_rank(
+    chain: &Chain,
+    params: &crate::model::Params,
+    selected: &[usize],
+    poses: &PoseSet,
+) -> Result<(), CalibError> {
+    let sys = linear_system(chain, params, selected, poses, None)?;
+    let rank = scaled_rank(sys.h(), &IdentOptions::default());
+    if rank < selected.len() {
+        return Err(SelectError::InsufficientPoses {
+            file: poses.file.clone(),
+            poses: poses.len(),
+            rows: 3 * poses.len(),
+            rank,
+            structural_rank: selected.len(),
+            candidates: selected.len(),
+            need: selected.len().div_ceil(3),
+        }
+        .into());
+    }
     Ok(())
 }

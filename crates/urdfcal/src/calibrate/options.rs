@@ -160,10 +160,14 @@ impl KfConfig {
         }
     }
 
-    /// The filter settings, and whether the poses' own σ should be used as `R`.
+    /// The filter settings, and whether the poses' own σ should be used as `R`
+    /// (a σ of 0, noise-free, is floored at [`crate::data::SIGMA_FLOOR_M`]).
     pub fn settings(&self, sigma_m: f64) -> (KfSettings, bool) {
         let (mut s, mut use_row_sigma) = match self.preset {
-            KfPreset::Statistical => (KfSettings::statistical(sigma_m), true),
+            KfPreset::Statistical => (
+                KfSettings::statistical(crate::data::sigma_floored(sigma_m)),
+                true,
+            ),
             KfPreset::Paper => (KfSettings::paper(), false),
             KfPreset::PaperTable4 => (
                 KfSettings::new(

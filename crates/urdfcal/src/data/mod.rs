@@ -26,6 +26,20 @@ pub use sweeps::{write_sweeps, Sweep, SweepSet};
 /// certainly in millimetres.
 pub const MAX_PLAUSIBLE_COORDINATE_M: f64 = 20.0;
 
+/// The smallest σ used for weighting (metres): a stated σ of 0 means "noise-free" and
+/// is raised to this floor (1 µm), so that noise-free data get finite, equal weights.
+pub const SIGMA_FLOOR_M: f64 = 1e-6;
+
+/// `sigma` in `[0, SIGMA_FLOOR_M)` raised to [`SIGMA_FLOOR_M`]; a negative or NaN
+/// value is returned as it is, for the callers' checks to refuse.
+pub fn sigma_floored(sigma: f64) -> f64 {
+    if (0.0..SIGMA_FLOOR_M).contains(&sigma) {
+        SIGMA_FLOOR_M
+    } else {
+        sigma
+    }
+}
+
 /// A joint moving by more than this (radians or metres) counts as moving.
 pub const MOVING_TOLERANCE: f64 = 1e-6;
 

@@ -2,6 +2,7 @@
 
 use super::table::{check_metres, Table};
 use super::DataError;
+use crate::show::fmt_num;
 use nalgebra::Vector3;
 use std::io::Write;
 
@@ -111,16 +112,20 @@ impl PoseSet {
 
     /// The measurement σ of every pose (metres, per axis): the file's `sigma` column,
     /// else `default` for every pose. The one place the default is applied.
+    ///
+    /// A σ of 0 (noise-free) is raised to [`super::SIGMA_FLOOR_M`] (1 µm), here and in
+    /// [`PoseSet::sigma_of`], so that every weight `1/σ` is finite: poses that all say
+    /// σ = 0 get equal weights.
     pub fn sigmas(&self, default: f64) -> Vec<f64> {
         match &self.sigma {
-            Some(s) => s.clone(),
-            None => vec![default; self.len()],
+            Some(s) => s.iter().map(|&v| super::sigma_floored(v)).collect(),
+            None => vec![super::sigma_floored(default); self.len()],
         }
     }
 
-    /// The σ of pose `i` (the file's, else `default`).
+    /// The σ of pose `i` (the file's, else `default`), floored as in [`PoseSet::sigmas`].
     pub fn sigma_of(&self, i: usize, default: f64) -> f64 {
-        self.sigma.as_ref().map_or(default, |s| s[i])
+        super::sigma_floored(self.sigma.as_ref().map_or(default, |s| s[i]))
     }
 
     /// Joint vectors without measurements (`lines` count from 0).
@@ -274,12 +279,15 @@ impl PoseSet {
             }
             if let (Some(c), Some(s)) = (sigma_col, set.sigma.as_mut()) {
                 let v = t.number(row, c)?;
-                if v <= 0.0 {
+                if v < 0.0 {
                     return Err(DataError::BadCell {
                         file: file.into(),
                         line: t.line(row),
                         column: "sigma".into(),
-                        message: format!("sigma must be positive (metres), got {v}"),
+                        message: format!(
+                            "sigma must be zero (noise-free) or positive (metres), got {}",
+                            fmt_num(v)
+                        ),
                         hint: None,
                     });
                 }
@@ -288,7 +296,10 @@ impl PoseSet {
                         file: file.into(),
                         line: t.line(row),
                         column: "sigma".into(),
-                        message: format!("sigma = {v} m is implausibly large: sigma is in metres"),
+                        message: format!(
+                            "sigma = {} m is implausibly large (more than 0.1 m): sigma is in metres",
+                            fmt_num(v)
+                        ),
                         hint: Some("1 mm is 0.001".into()),
                     });
                 }

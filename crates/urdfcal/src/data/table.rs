@@ -1,6 +1,7 @@
 //! A numeric CSV table with named columns, read with line numbers for error messages.
 
 use super::DataError;
+use crate::show::{fmt_num, short_text};
 
 /// A CSV file read into memory: the header, and each record's cells with its line.
 pub(crate) struct Table {
@@ -96,9 +97,9 @@ impl Table {
         }
         let v: f64 = cell
             .parse()
-            .map_err(|_| bad(format!("'{cell}' is not a number")))?;
+            .map_err(|_| bad(format!("{} is not a number", short_text(cell))))?;
         if !v.is_finite() {
-            return Err(bad(format!("'{cell}' is not a finite number")));
+            return Err(bad(format!("{} is not a finite number", short_text(cell))));
         }
         Ok(v)
     }
@@ -166,8 +167,9 @@ pub(crate) fn check_metres(
             line,
             column: column.to_string(),
             message: format!(
-                "{value} m is implausibly far from the robot (more than {} m): \
+                "{} m is implausibly far from the robot (more than {} m): \
                  coordinates must be in metres; were they written in millimetres?",
+                fmt_num(value),
                 super::MAX_PLAUSIBLE_COORDINATE_M
             ),
             hint: Some("divide by 1000 (files are in metres)".into()),

@@ -94,8 +94,9 @@ impl Chain {
     /// Extracts the chain `base -> tip` from `urdf`.
     ///
     /// Errors: unknown base or tip link (with close names), no path from base to tip
-    /// (with the links reachable from the base), a floating or planar joint or a mimic
-    /// joint on the path, a loop of joints.
+    /// (with the links reachable from the base), a floating or planar joint or a
+    /// movable mimic joint on the path (a fixed joint's `<mimic>` is ignored), a loop of
+    /// joints.
     pub fn new(urdf: &Urdf, base: &str, tip: &str) -> Result<Chain, ChainError> {
         let file = &urdf.file_name;
         for (role, link) in [("base", base), ("tip", tip)] {
@@ -145,7 +146,8 @@ impl Chain {
                     chain: format!("{base} -> {tip}"),
                 });
             }
-            if let Some(m) = &j.mimic {
+            // A fixed joint does not move: its <mimic> tag means nothing.
+            if let Some(m) = j.mimic.as_ref().filter(|_| j.kind != JointKind::Fixed) {
                 return Err(ChainError::MimicJoint {
                     file: file.clone(),
                     line,

@@ -95,11 +95,13 @@ pub(super) fn parse(text: &str, file_name: &str) -> Result<Urdf, UrdfError> {
         }
     }
     if links.is_empty() {
-        return Err(cx.err(
-            root.range().start,
-            &format!("robot '{name}'"),
-            "the robot has no <link>",
-        ));
+        let message = if text.contains("<xacro:") {
+            "the robot has no <link>: the file holds only xacro macros, it is a xacro file; \
+             expand it first with `xacro in.urdf.xacro > out.urdf` and give out.urdf"
+        } else {
+            "the robot has no <link>"
+        };
+        return Err(cx.err(root.range().start, &format!("robot '{name}'"), message));
     }
     graph::check(&cx, &links, &joints, &refs, &link_index, &joint_index)?;
     Ok(Urdf {
