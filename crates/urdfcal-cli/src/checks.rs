@@ -158,7 +158,7 @@ pub fn sigma_mm(flag: &str, mm: f64) -> CliResult<f64> {
     if !(mm.is_finite() && mm >= 0.0) {
         return Err(CliError::with_hint(
             format!(
-                "{flag} must be zero (noise-free) or positive, got {}",
+                "{flag} must be a non-negative number, got {} (0 means noise-free)",
                 fmt_num(mm)
             ),
             format!("give {flag} in millimetres, e.g. {flag} 1"),

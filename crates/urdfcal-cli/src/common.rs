@@ -582,6 +582,7 @@ impl Staging {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
         };
+        remove_stale(&dir, &name);
         let (tmp, mut file) =
             create_new(|n| dir.join(format!(".{name}.{}.{n}.tmp", std::process::id())))
                 .map_err(|e| cannot_write(o.path, e))?;
@@ -664,6 +665,66 @@ impl Drop for Staging {
                 let _ = std::fs::remove_file(b);
             }
         }
+    }
+}
+
+/// Removes the temporary files a killed run left for target `name` in `dir`: named
+/// `.{name}.{pid}.{n}.tmp` (as [`Staging::stage`] names them) by a process that no longer
+/// runs (unix: `kill(pid, 0)` fails with ESRCH), with a note naming each. Elsewhere, or
+/// when the process may still run, the file is only named in a note.
+fn remove_stale(dir: &Path, name: &str) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let prefix = format!(".{name}.");
+    for e in entries.flatten() {
+        let file = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = file
+            .strip_prefix(&prefix)
+            .and_then(|r| r.strip_suffix(".tmp"))
+        else {
+            continue;
+        };
+        let Some((pid, n)) = rest.split_once('.') else {
+            continue;
+        };
+        let (Ok(pid), Ok(_)) = (pid.parse::<u32>(), n.parse::<u32>()) else {
+            continue;
+        };
+        if pid == std::process::id() {
+            continue;
+        }
+        let path = e.path();
+        if process_is_gone(pid) && std::fs::remove_file(&path).is_ok() {
+            eprintln!(
+                "note: removed {}, a temporary file left by an interrupted run",
+                path.display()
+            );
+        } else {
+            eprintln!(
+                "note: {} looks like a temporary file of another run (process {pid}); \
+                 remove it if no urdfcal is running",
+                path.display()
+            );
+        }
+    }
+}
+
+/// Whether process `pid` surely no longer exists.
+fn process_is_gone(pid: u32) -> bool {
+    #[cfg(unix)]
+    {
+        let Ok(pid) = libc::pid_t::try_from(pid) else {
+            return false;
+        };
+        // SAFETY: signal 0 only checks whether the process exists; nothing is sent.
+        let r = unsafe { libc::kill(pid, 0) };
+        r != 0 && std::io::Error::last_os_error().raw_os_error() == Some(libc::ESRCH)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = pid;
+        false
     }
 }
 

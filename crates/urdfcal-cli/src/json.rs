@@ -97,56 +97,50 @@ impl<'de> Visitor<'de> for NoDuplicates {
     }
 }
 
-/// Checks the shape and plausibility of a corrections `origins` object: each joint's
-/// `xyz` and `rpy` are arrays of 3 numbers, coordinates within
-/// [`crate::checks::MAX_COORD_M`], angles within [`crate::checks::MAX_JOINT_VALUE`].
-pub fn check_origins(file: &str, origins: &Value) -> CliResult {
+/// What is wrong with a corrections `origins` object, as (message, hint): a joint's
+/// `xyz` or `rpy` that is not an array of 3 numbers, a coordinate beyond
+/// [`crate::checks::MAX_COORD_M`], an angle beyond [`crate::checks::MAX_JOINT_VALUE`].
+/// `None` when nothing is (other mistakes are left to the typed reader).
+pub fn origins_problem(origins: &Value) -> Option<(String, String)> {
     use crate::checks::{MAX_COORD_M, MAX_JOINT_VALUE};
     use urdfcal::show::{fmt_num, short_text};
-    let Some(obj) = origins.as_object() else {
-        return Ok(()); // the typed reader names the wrong type
-    };
-    for (joint, entry) in obj {
+    for (joint, entry) in origins.as_object()? {
         let Some(entry) = entry.as_object() else {
             continue;
         };
         for (key, limit, unit) in [("xyz", MAX_COORD_M, "m"), ("rpy", MAX_JOINT_VALUE, "rad")] {
             let Some(v) = entry.get(key) else { continue };
-            let at = format!("{file}: origins.{}.{key}", short_text(joint));
+            let at = format!("joint {}: '{key}'", short_text(joint));
             let hint = format!("write \"{key}\": [a, b, c] ({unit})");
-            let Some(arr) = v.as_array() else {
-                return Err(CliError::with_hint(
-                    format!("{at}: expected 3 numbers, got {}", kind(v)),
-                    hint,
-                ));
+            let got = match v.as_array() {
+                None => Some(kind(v).to_string()),
+                Some(a) if a.len() != 3 => Some(format!("{} values", a.len())),
+                Some(a) => a
+                    .iter()
+                    .find(|x| !x.is_number())
+                    .map(|x| format!("{} among them", kind(x))),
             };
-            if arr.len() != 3 {
-                return Err(CliError::with_hint(
-                    format!("{at}: expected 3 numbers, got {} values", arr.len()),
-                    hint,
-                ));
+            if let Some(got) = got {
+                return Some((format!("{at}: expected 3 numbers, got {got}"), hint));
             }
-            for x in arr {
-                let Some(x) = x.as_f64() else {
-                    return Err(CliError::with_hint(
-                        format!("{at}: expected 3 numbers, got {}", kind(x)),
-                        hint,
-                    ));
-                };
-                if x.abs() > limit {
-                    return Err(CliError::with_hint(
-                        format!(
-                            "{at}: {} {unit} is beyond the plausibility limit of {} {unit}",
-                            fmt_num(x),
-                            fmt_num(limit)
-                        ),
-                        "corrections are absolute values in metres and radians",
-                    ));
-                }
+            let far = v
+                .as_array()?
+                .iter()
+                .filter_map(Value::as_f64)
+                .find(|x| x.abs() > limit);
+            if let Some(x) = far {
+                return Some((
+                    format!(
+                        "{at}: {} {unit} is beyond the plausibility limit of {} {unit}",
+                        fmt_num(x),
+                        fmt_num(limit)
+                    ),
+                    "corrections are absolute values in metres and radians".into(),
+                ));
             }
         }
     }
-    Ok(())
+    None
 }
 
 fn kind(v: &Value) -> &'static str {

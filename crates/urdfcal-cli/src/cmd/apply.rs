@@ -40,19 +40,24 @@ pub fn run(a: Args) -> CliResult {
         .map_err(|e| CliError::input(format!("{file}: cannot read: {e}")))?;
     let hint = r#"expected {"origins": {"<joint name>": {"xyz": [x, y, z], "rpy": [r, p, y]}}}"#;
     let value = crate::json::parse(&file, &text, hint)?;
-    if let Some(origins) = value.get("origins") {
-        crate::json::check_origins(&file, origins)?;
-    }
+    let problem = value.get("origins").and_then(crate::json::origins_problem);
     let corr: Corrections = match report_origins(&value) {
-        Some(origins) => serde_json::from_value(origins).map_err(|e| {
-            CliError::with_hint(
+        Some(origins) => serde_json::from_value(origins).map_err(|e| match &problem {
+            Some((what, h)) => CliError::with_hint(format!("{file}: {what}"), h),
+            None => CliError::with_hint(
                 format!("{file}: key 'origins': {e}"),
                 r#"expected "origins": {"<joint name>": {"xyz": [x, y, z], "rpy": [r, p, y]}}"#,
-            )
+            ),
         })?,
-        None => serde_json::from_value(value)
-            .map_err(|e| CliError::with_hint(format!("{file}: {e}"), hint))?,
+        None => strict(
+            text.strip_prefix('\u{feff}').unwrap_or(&text),
+            &file,
+            problem.as_ref(),
+        )?,
     };
+    if let Some((what, h)) = problem {
+        return Err(CliError::with_hint(format!("{file}: {what}"), h));
+    }
     let edits = corr.edits(&urdf)?;
     let out = patch(&urdf, &edits)?;
     write_all(&[Output {
@@ -76,4 +81,24 @@ fn report_origins(v: &serde_json::Value) -> Option<serde_json::Value> {
     let obj = v.as_object()?;
     let origins = obj.get("origins")?;
     (obj.len() > 1).then(|| serde_json::json!({ "origins": origins }))
+}
+
+/// A corrections file proper: unknown keys are errors (typos must not pass silently);
+/// read from the text again for the line and column of a shape error, said in the words
+/// of `problem` when [`crate::json::origins_problem`] found one.
+fn strict(text: &str, file: &str, problem: Option<&(String, String)>) -> CliResult<Corrections> {
+    serde_json::from_str(text).map_err(|e| {
+        // serde_json's message ends with " at line L column C": say it once, up front.
+        let full = e.to_string();
+        let suffix = format!(" at line {} column {}", e.line(), e.column());
+        let what = full.strip_suffix(&suffix).unwrap_or(&full);
+        let (what, hint) = match problem {
+            Some((w, h)) => (w.as_str(), h.as_str()),
+            None => (
+                what,
+                r#"expected {"origins": {"<joint name>": {"xyz": [x, y, z], "rpy": [r, p, y]}}}"#,
+            ),
+        };
+        CliError::with_hint(format!("{file}:{}:{}: {what}", e.line(), e.column()), hint)
+    })
 }

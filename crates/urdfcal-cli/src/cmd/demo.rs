@@ -62,8 +62,13 @@ pub fn run(a: Args) -> CliResult {
     let s = sim_args.run(&no_robot, &ToolArgs { tool: None })?;
     let sigma = a.noise_mm * 1e-3;
     let methods = all_methods(sigma);
-    write_simulation(&a.out, &s, &sim_args)?;
     let trial = run_trial(&s, &methods, a.seed, sigma);
+    // Nothing is written when no method can run on these options.
+    crate::cmd::study::all_failed(
+        trial.methods.iter().map(|m| m.result.as_ref().err()),
+        "--n-identify",
+    )?;
+    write_simulation(&a.out, &s, &sim_args)?;
     let commands = write_method_files(&a.out, &s, &methods, &trial)?;
     println!(
         "The paper's simulation study (Table 3 truth, Baxter left arm base -> {}), seed {}:\n\

@@ -58,6 +58,12 @@ pub fn run(a: Args) -> CliResult {
     };
     let trials = run_trials(robot, &opts, &methods, a.sim.seed, a.trials, || bar.inc(1))?;
     bar.finish_and_clear();
+    all_failed(
+        trials
+            .iter()
+            .flat_map(|t| t.methods.iter().map(|m| m.result.as_ref().err())),
+        "--n-identify",
+    )?;
     let rows = summarise(&trials);
     if a.json {
         let out = json!({
@@ -96,12 +102,37 @@ pub fn run(a: Args) -> CliResult {
     Ok(())
 }
 
+/// Every method failed in every trial (`errors`: one per method and trial, `None` for a
+/// success): exit 2 with the first reason, and a hint naming `flag` (the count that is
+/// most often too small).
+pub fn all_failed<'a, E: std::fmt::Display + 'a>(
+    mut errors: impl Iterator<Item = Option<&'a E>>,
+    flag: &str,
+) -> CliResult {
+    let mut first = None;
+    let all = errors.all(|e| {
+        if first.is_none() {
+            first = e.map(|e| e.to_string());
+        }
+        e.is_some()
+    });
+    match first {
+        Some(e) if all => Err(CliError::with_hint(
+            format!("every method failed; the first: {e}"),
+            format!("change what the message names (e.g. a larger {flag})"),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// One row of a study: median and 5–95 % band of the validation mean error.
 pub struct Row {
     pub name: String,
     pub meas: (f64, f64, f64),
     pub truth: (f64, f64, f64),
     pub failed: usize,
+    /// The first trial's reason, when the method failed in some trial.
+    pub error: Option<String>,
 }
 
 pub fn summarise(trials: &[Trial]) -> Vec<Row> {
@@ -121,6 +152,7 @@ pub fn summarise(trials: &[Trial]) -> Vec<Row> {
                 .collect::<Vec<_>>(),
         ),
         failed: 0,
+        error: None,
     }];
     for (k, m) in trials[0].methods.iter().enumerate() {
         let ok: Vec<_> = trials
@@ -140,6 +172,10 @@ pub fn summarise(trials: &[Trial]) -> Vec<Row> {
                     .collect::<Vec<_>>(),
             ),
             failed: n - ok.len(),
+            error: trials
+                .iter()
+                .find_map(|t| t.methods[k].result.as_ref().err())
+                .map(|e| e.to_string()),
         });
     }
     if trials.iter().any(|t| t.nonlinear_bound.is_some()) {
@@ -158,6 +194,7 @@ pub fn summarise(trials: &[Trial]) -> Vec<Row> {
                     .collect::<Vec<_>>(),
             ),
             failed: 0,
+            error: None,
         });
     }
     rows.push(Row {
@@ -178,6 +215,7 @@ pub fn summarise(trials: &[Trial]) -> Vec<Row> {
                 .collect::<Vec<_>>(),
         ),
         failed: 0,
+        error: None,
     });
     rows
 }
@@ -192,18 +230,35 @@ pub fn render(rows: &[Row], sigma: f64) -> String {
         "5-95 % vs truth",
         "failed",
     ]);
+    // A method that failed in every trial has no statistics: "failed", not NaN.
+    let band = |b: (f64, f64, f64)| {
+        if b.0.is_nan() {
+            ("-".to_string(), "-".to_string())
+        } else {
+            (mm(b.0), format!("{}-{}", mm(b.1), mm(b.2)))
+        }
+    };
+    let mut reasons = String::new();
     for r in rows {
+        let (meas, meas_band) = band(r.meas);
+        let (truth, truth_band) = band(r.truth);
         t.row([
             r.name.clone(),
-            mm(r.meas.0),
-            format!("{}-{}", mm(r.meas.1), mm(r.meas.2)),
-            mm(r.truth.0),
-            format!("{}-{}", mm(r.truth.1), mm(r.truth.2)),
+            meas,
+            meas_band,
+            truth,
+            truth_band,
             r.failed.to_string(),
         ]);
+        if let Some(e) = &r.error {
+            reasons.push_str(&format!(
+                "{} failed ({} trials), e.g.: {e}\n",
+                r.name, r.failed
+            ));
+        }
     }
     format!(
-        "{}noise floor (perfect model vs measurements): {} mm\n",
+        "{}noise floor (perfect model vs measurements): {} mm\n{reasons}",
         t.render(),
         mm(noise_floor_mean(sigma))
     )

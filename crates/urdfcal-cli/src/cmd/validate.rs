@@ -36,9 +36,19 @@ pub fn read_report(path: &Path) -> CliResult<CalibrationReport> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::input(format!("{file}: cannot read: {e}")))?;
     let hint = "pass a report written by `urdfcal calibrate --report`";
-    let value = crate::json::parse(&file, &text, hint)?;
-    serde_json::from_value(value)
-        .map_err(|e| CliError::with_hint(format!("{file}: not a calibrate report: {e}"), hint))
+    // Syntax, truncation and duplicate keys first; then the typed read, with its line.
+    crate::json::parse(&file, &text, hint)?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    serde_json::from_str(text).map_err(|e| {
+        CliError::with_hint(
+            format!(
+                "{file}:{}:{}: not a calibrate report: {e}",
+                e.line(),
+                e.column()
+            ),
+            hint,
+        )
+    })
 }
 
 pub fn run(a: Args) -> CliResult {
