@@ -43,7 +43,7 @@ pub fn run(a: Args) -> CliResult {
     let problem = value.get("origins").and_then(crate::json::origins_problem);
     let corr: Corrections = match report_origins(&value) {
         Some(origins) => serde_json::from_value(origins).map_err(|e| match &problem {
-            Some((what, h)) => CliError::with_hint(format!("{file}: {what}"), h),
+            Some((what, h)) => CliError::with_hint(format!("{file}: key 'origins': {what}"), h),
             None => CliError::with_hint(
                 format!("{file}: key 'origins': {e}"),
                 r#"expected "origins": {"<joint name>": {"xyz": [x, y, z], "rpy": [r, p, y]}}"#,
