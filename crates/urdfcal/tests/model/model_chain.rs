@@ -222,3 +222,38 @@ fn a_loop_of_joints_is_an_error_not_a_hang() {
     assert!(matches!(err, ChainError::Loop { .. }), "{err:?}");
     assert!(err.to_string().contains("loop"));
 }
+
+/// A `<mimic>` on a fixed joint means nothing: the chain is built through it, and its
+/// forward kinematics equal the naive reference's and those of the same URDF without
+/// the tag (issue 8 item 8).
+#[test]
+fn a_fixed_joint_with_a_mimic_tag_is_accepted() {
+    let text = |mimic: &str| {
+        format!(
+            r#"<robot name="m">
+  <link name="a"/><link name="b"/><link name="c"/><link name="d"/>
+  <joint name="j1" type="revolute"><parent link="a"/><child link="b"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="f" type="fixed"><parent link="b"/><child link="c"/>
+    <origin xyz="0.05 0 0.2" rpy="0.1 0 0"/>{mimic}</joint>
+  <joint name="j2" type="revolute"><parent link="c"/><child link="d"/>
+    <origin xyz="0 0.02 0.1"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"#
+        )
+    };
+    let with = urdfcal::urdf::Urdf::parse(&text(r#"<mimic joint="j1"/>"#), "m.urdf").unwrap();
+    let without = urdfcal::urdf::Urdf::parse(&text(""), "m.urdf").unwrap();
+    let c1 = Chain::new(&with, "a", "d").unwrap();
+    let c2 = Chain::new(&without, "a", "d").unwrap();
+    assert_eq!(c1.fixed_joints(), ["f".to_string()]);
+    let tool = nalgebra::Vector3::new(0.01, 0.0, 0.05);
+    let k1 = c1.kinematics(c1.nominal_params(tool).as_slice());
+    let k2 = c2.kinematics(c2.nominal_params(tool).as_slice());
+    for q in [[0.0, 0.0], [0.3, -0.7], [-1.0, 1.0]] {
+        let p1 = k1.tool_position(&q);
+        let p2 = k2.tool_position(&q);
+        let naive = naive_tool(&with, "a", "d", &q, c1.nominal_params(tool).as_slice());
+        assert!((p1 - p2).norm() < 1e-15, "{p1} vs {p2}");
+        assert!((p1 - naive).norm() < 1e-12, "{p1} vs {naive}");
+    }
+}

@@ -111,3 +111,51 @@ fn large_pose_sets_take_the_subset_path() {
     // 3500 poses at σ = 1 mm: about 0.1 mm mean against the truth; 0.5 mm at worst.
     assert!(d < 5e-4, "largest tool-point difference to the truth {d} m");
 }
+
+/// σ = 0 (noise-free) in the poses file and as the stated σ: every method runs (the σ
+/// is floored at `SIGMA_FLOOR_M` for the weights), lsq, kf and lm recover the
+/// noise-free truth to 1e-9 m on the validation poses, ekf (one linearised pass) comes
+/// within 0.1 mm, and nothing is NaN.
+#[test]
+fn zero_sigma_means_noise_free_and_every_method_works() {
+    use urdfcal::report::PoseErrors;
+    let mut s = sim(paper_robot(&Urdf::baxter(), false).unwrap(), 0.0, 60, 5);
+    let n = s.identify.len();
+    s.identify.set_sigma(Some(vec![0.0; n]));
+    assert_eq!(
+        s.identify.sigmas(0.0),
+        vec![urdfcal::data::SIGMA_FLOOR_M; n]
+    );
+    let chain = &s.robot.chain;
+    for (method, tol) in [
+        (Method::Lsq, 1e-9),
+        (Method::Kf, 1e-9),
+        (Method::Lm, 1e-9),
+        (Method::Ekf, 1e-4),
+    ] {
+        let mut o = match method {
+            Method::Lm | Method::Ekf => {
+                let mut o =
+                    lm_options(&[Group::Positions, Group::Orientations, Group::Tool], false);
+                o.method = method;
+                o
+            }
+            m => CalibrateOptions {
+                method: m,
+                ..CalibrateOptions::default()
+            },
+        };
+        o.sigma_m = 0.0;
+        let cal = calibrate(chain, &s.robot.nominal_params, Some(&s.identify), None, &o)
+            .unwrap_or_else(|e| panic!("{method:?}: {e}"));
+        let kin = chain.kinematics(cal.params.as_slice());
+        let truth = PoseErrors::of(&kin, &s.validate)
+            .summary()
+            .vs_truth
+            .unwrap();
+        assert!(truth.max_m < tol, "{method:?}: {} m", truth.max_m);
+        if let Some(se) = cal.std_errors() {
+            assert!(se.iter().all(|v| v.is_finite()), "{method:?}: {se:?}");
+        }
+    }
+}
