@@ -1,0 +1,194 @@
+//! The catalogue's files: a simulated data set of the paper's Baxter arm (nominal.urdf,
+//! identify.csv, validate.csv, sweeps.csv, truth.json, r.json: a `calibrate` report)
+//! and hand-made bad inputs derived from it.
+
+use super::helpers::urdfcal;
+
+const JOINTS: &str = "left_s0,left_s1,left_e0,left_e1,left_w0,left_w1,left_w2";
+
+/// `text` with cell `col` of data row `row` (1 = the first after the header) replaced.
+fn replace_cell(text: &str, row: usize, col: usize, value: &str) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut cells: Vec<String> = lines[row].split(',').map(str::to_string).collect();
+    cells[col] = value.to_string();
+    lines[row] = cells.join(",");
+    lines.join("\n") + "\n"
+}
+
+/// `text` (a poses file) with a column `name` of `value` appended.
+fn add_column(text: &str, name: &str, value: &str) -> String {
+    let mut out = String::new();
+    for (i, l) in text.lines().enumerate() {
+        out.push_str(l);
+        out.push(',');
+        out.push_str(if i == 0 { name } else { value });
+        out.push('\n');
+    }
+    out
+}
+
+/// A small URDF: `a -> b -> c -> d` with two revolute joints and a fixed one between,
+/// and `extra` spliced in before `</robot>`.
+fn small_urdf(fixed_extra: &str, j1_limit: bool, head: &str) -> String {
+    let limit = r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#;
+    format!(
+        r#"<?xml version="1.0"?>
+<robot name="m" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  {head}
+  <link name="a"/><link name="b"/><link name="c"/><link name="d"/>
+  <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>{}</joint>
+  <joint name="f" type="fixed"><parent link="b"/><child link="c"/><origin xyz="0 0 0.1"/>{fixed_extra}</joint>
+  <joint name="j2" type="revolute"><parent link="c"/><child link="d"/><origin xyz="0 0 0.1"/><axis xyz="0 1 0"/>{limit}</joint>
+</robot>
+"#,
+        if j1_limit { limit } else { "" }
+    )
+}
+
+/// Builds the fixture folder; `big` adds the large files (a 1 MB cell, 20,000 ignored
+/// columns).
+pub fn build(big: bool) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    urdfcal()
+        .current_dir(d)
+        .args(["simulate", "--out", "."])
+        .args(["--n-identify", "30", "--n-validate", "10"])
+        .assert()
+        .success();
+    urdfcal()
+        .current_dir(d)
+        .arg("calibrate")
+        .args(super::R.split_whitespace())
+        .args(["--poses", "identify.csv", "--method", "lm"])
+        .args(["--report", "r.json", "--out", "first.urdf"])
+        .assert()
+        .success();
+    std::fs::remove_file(d.join("first.urdf")).unwrap();
+    std::fs::remove_file(d.join("actual.urdf")).unwrap();
+    let read = |n: &str| std::fs::read_to_string(d.join(n)).unwrap();
+    let write = |n: &str, t: &str| std::fs::write(d.join(n), t).unwrap();
+    let identify = read("identify.csv");
+    let validate = read("validate.csv");
+
+    // Poses: 150 copies of one pose (rank 3); sigma 0; a joint value of 1e308; a long
+    // cell; a header only.
+    let mut lines = identify.lines();
+    let header = lines.next().unwrap();
+    let first = lines.next().unwrap();
+    let mut same = format!("{header}\n");
+    for _ in 0..150 {
+        same.push_str(first);
+        same.push('\n');
+    }
+    write("same.csv", &same);
+    let strip_sigma = |t: &str| -> String {
+        // simulate writes sigma as the 11th column (index 10) when the noise is not 0.
+        t.lines()
+            .map(|l| {
+                let mut c: Vec<&str> = l.split(',').collect();
+                c.remove(10);
+                c.join(",")
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+            + "\n"
+    };
+    assert!(header.split(',').nth(10) == Some("sigma"), "{header}");
+    write(
+        "sig0.csv",
+        &add_column(&strip_sigma(&identify), "sigma", "0"),
+    );
+    write(
+        "vsig0.csv",
+        &add_column(&strip_sigma(&validate), "sigma", "0"),
+    );
+    write("bigq.csv", &replace_cell(&identify, 3, 1, "1e308"));
+    write("negsig.csv", &replace_cell(&identify, 2, 10, "-0.001"));
+    let sweeps = read("sweeps.csv");
+    write("bigsweep.csv", &replace_cell(&sweeps, 2, 1, "12345.6"));
+    write(
+        "joints.csv",
+        &format!("{JOINTS}\n0,0,0,0,0,0,0\n0.1,0.2,0.3,0.4,0.5,0.6,0.7\n"),
+    );
+    write("bigjoints.csv", &format!("{JOINTS}\n0,0,0,0,0,0,1e5\n"));
+    if big {
+        write(
+            "longcell.csv",
+            &format!("{JOINTS}\n0,0,0,{},0,0,0\n", "a".repeat(1_000_000)),
+        );
+        let extra: Vec<String> = (0..20_000).map(|k| format!("extra_column_{k}")).collect();
+        let zeros = vec!["0"; 20_000].join(",");
+        write(
+            "manycols.csv",
+            &format!("{JOINTS},{}\n0,0,0,0,0,0,0,{zeros}\n", extra.join(",")),
+        );
+    }
+
+    // URDFs.
+    let nominal = read("nominal.urdf");
+    let far = nominal.replacen("xyz=\"0.069", "xyz=\"1e15", 1);
+    assert_ne!(far, nominal, "an origin to move");
+    write("far.urdf", &far);
+    write(
+        "macros.urdf",
+        r#"<?xml version="1.0"?>
+<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="m">
+  <xacro:macro name="arm" params="prefix"><link name="${prefix}base"/></xacro:macro>
+</robot>
+"#,
+    );
+    write(
+        "xacro.urdf",
+        &small_urdf(
+            r#"<mimic joint="j1"/>"#,
+            false,
+            r#"<xacro:property name="l" value="0.3"/>"#,
+        ),
+    );
+    write("plain.urdf", &small_urdf("", true, ""));
+    write(
+        "floating.urdf",
+        &small_urdf("", true, "")
+            .replace(
+                "<link name=\"a\"/>",
+                "<link name=\"world\"/><link name=\"a\"/>",
+            )
+            .replace(
+                "  <joint name=\"j1\"",
+                "  <joint name=\"fl\" type=\"floating\"><parent link=\"world\"/><child link=\"a\"/></joint>\n  <joint name=\"j1\"",
+            ),
+    );
+
+    // Corrections and reports.
+    write(
+        "c_far.json",
+        r#"{"origins": {"left_s1": {"xyz": [1e308, 0, 0]}}}"#,
+    );
+    write(
+        "c_rpy.json",
+        r#"{"origins": {"left_s1": {"rpy": [0, 1e300, 0]}}}"#,
+    );
+    write(
+        "c_four.json",
+        r#"{"origins": {"left_s1": {"xyz": [0.07, 0, 0.27, 4]}}}"#,
+    );
+    write(
+        "c_trunc.json",
+        r#"{"origins": {"left_s1": {"xyz": [0.07, 0, "#,
+    );
+    write(
+        "c_dup.json",
+        r#"{"origins": {"left_s1": {"xyz": [0.07, 0, 0.27]}, "left_s1": {"xyz": [1, 0, 0]}}}"#,
+    );
+    write(
+        "c_bom.json",
+        "\u{feff}{\"origins\": {\"left_s1\": {\"xyz\": [0.07, 0, 0.27]}}}",
+    );
+    let report = read("r.json");
+    write("r_trunc.json", &report[..report.len() / 2]);
+    write("r_bom.json", &format!("\u{feff}{report}"));
+    let dup = report.replacen("{", "{\n  \"method\": \"kf\",", 1);
+    write("r_dup.json", &dup);
+    dir
+}
