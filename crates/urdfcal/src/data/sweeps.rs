@@ -142,9 +142,12 @@ impl SweepSet {
                             line,
                             column: names[j].clone(),
                             message: format!(
-                                "joint '{}' moved from {first} (line {}) to {v} during the \
+                                "joint '{}' moved from {} (line {}) to {} during the \
                                  sweep of '{joint}': only the swept joint may move",
-                                names[j], s.lines[0]
+                                names[j],
+                                crate::show::fmt_num(first),
+                                s.lines[0],
+                                crate::show::fmt_num(v)
                             ),
                             hint: None,
                         });

@@ -355,7 +355,10 @@ impl Cx<'_> {
                 return Err(self.err(
                     at,
                     el,
-                    format!("<inertia> {attr}: negative moment of inertia {x} kg·m²"),
+                    format!(
+                        "<inertia> {attr}: negative moment of inertia {} kg·m²",
+                        crate::show::fmt_num(x)
+                    ),
                 ));
             }
             inertia[k] = x;

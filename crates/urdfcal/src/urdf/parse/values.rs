@@ -4,6 +4,8 @@
 //! `1e-3`, `+2`, `.5`), separated by any whitespace (spaces, tabs, newlines), with
 //! surrounding whitespace ignored. NaN and infinities are refused.
 
+use crate::show::short_text;
+
 /// Start offsets of the lines of a text, to turn byte offsets into 1-based line and
 /// column (columns count characters, as roxmltree's do) in `O(log lines)`.
 pub(super) struct LineIndex {
@@ -57,9 +59,12 @@ pub(super) fn parse_numbers<const N: usize>(value: &str) -> Result<[f64; N], Num
     }
     let message = match (N, count) {
         (1, 0) => "expected a number, got an empty value".to_string(),
-        (1, _) => format!("expected one number, got {count}: '{value}'"),
+        (1, _) => format!("expected one number, got {count}: {}", short_text(value)),
         (_, 0) => format!("expected {N} numbers separated by spaces, got an empty value"),
-        _ => format!("expected {N} numbers separated by spaces, got {count}: '{value}'"),
+        _ => format!(
+            "expected {N} numbers separated by spaces, got {count}: {}",
+            short_text(value)
+        ),
     };
     Err(NumberError { offset: 0, message })
 }
@@ -68,20 +73,32 @@ fn parse_token(value: &str, offset: usize, token: &str, n: usize) -> Result<f64,
     let fail = |offset: usize, message: String| Err(NumberError { offset, message });
     match token.parse::<f64>() {
         Ok(x) if x.is_finite() => Ok(x),
-        Ok(_) => fail(offset, format!("'{token}' is not a finite number")),
+        Ok(_) => fail(
+            offset,
+            format!("{} is not a finite number", short_text(token)),
+        ),
         Err(_) if token.contains("${") || token.contains("$(") => fail(
             offset,
-            format!("'{token}' is an unexpanded xacro expression: run xacro on the file first"),
+            format!(
+                "{} is an unexpanded xacro expression: run xacro on the file first",
+                short_text(token)
+            ),
         ),
         Err(_) if n > 1 && value.contains(',') => fail(
             0,
-            format!("expected {n} numbers separated by spaces, got '{value}'"),
+            format!(
+                "expected {n} numbers separated by spaces, got {}",
+                short_text(value)
+            ),
         ),
         Err(_) if token.contains(',') => fail(
             offset,
-            format!("'{token}' is not a number (use '.' as the decimal separator)"),
+            format!(
+                "{} is not a number (use '.' as the decimal separator)",
+                short_text(token)
+            ),
         ),
-        Err(_) => fail(offset, format!("'{token}' is not a number")),
+        Err(_) => fail(offset, format!("{} is not a number", short_text(token))),
     }
 }
 
