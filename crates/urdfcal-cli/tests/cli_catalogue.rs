@@ -5,8 +5,9 @@
 //! of the folder byte-identical afterwards (a refused run writes nothing, not even a
 //! temporary file; a successful one leaves its inputs as they were).
 //!
-//! Every case is also checked for what must never be printed: a panic, `NaN`, and a
-//! number of more than 15 digits in a row (the 309-digit decimals of `1e308`).
+//! Every case is also checked for what must never be printed: a panic, `NaN` (unless
+//! the case quotes a NaN cell of its input), and a number of more than 15 digits in a
+//! row (the 309-digit decimals of `1e308`).
 
 #[path = "cli_catalogue/cases.rs"]
 mod cases;
@@ -132,10 +133,15 @@ pub fn run_table(fixture: &Path, table: Vec<Case>) {
                 wrong.push(format!("stdout lacks {w:?}"));
             }
         }
-        for w in c.not.iter().chain(&["panicked", "NaN"]) {
+        for w in c.not.iter().chain(&["panicked"]) {
             if stderr.contains(w) || stdout.contains(w) {
                 wrong.push(format!("output contains {w:?}"));
             }
+        }
+        // A NaN is never a result; stderr may quote a NaN cell of the input.
+        let quotes_nan = c.stderr.iter().any(|w| w.contains("NaN"));
+        if stdout.contains("NaN") || (!quotes_nan && stderr.contains("NaN")) {
+            wrong.push("output contains NaN".into());
         }
         if longest_digit_run(&stderr) > 15 {
             wrong.push("stderr has a number of more than 15 digits".into());

@@ -38,6 +38,24 @@ pub fn fk() -> Vec<Case> {
             &["--tool", "1e308", "plausibility limit of 100 m"],
         ),
         case(
+            "a NaN cell (already right)",
+            "fk --joints nan.csv",
+            2,
+            &["nan.csv:2", "left_e0", "'NaN' is not a finite number"],
+        ),
+        case(
+            "a column given twice (already right)",
+            "fk --joints dupcol.csv",
+            2,
+            &["dupcol.csv", "left_e0"],
+        ),
+        case(
+            "a missing joint column (already right)",
+            "fk --joints nocol.csv",
+            2,
+            &["nocol.csv", "missing column", "left_e0"],
+        ),
+        case(
             "--out over --urdf",
             "fk {R} --joints joints.csv --out nominal.urdf",
             2,
@@ -494,6 +512,24 @@ pub fn info() -> Vec<Case> {
             "info --urdf floating.urdf --base world",
             2,
             &["floating", "--base a"],
+        ),
+        case(
+            "malformed XML (already right)",
+            "info --urdf broken.urdf",
+            2,
+            &["broken.urdf:"],
+        ),
+        case(
+            "a zero axis (already right)",
+            "info --urdf zeroaxis.urdf",
+            2,
+            &["zeroaxis.urdf:5:", "axis"],
+        ),
+        case(
+            "a joint name given twice (already right)",
+            "info --urdf dupjoint.urdf",
+            2,
+            &["dupjoint.urdf:", "j1"],
         ),
         case(
             "a URDF origin of 1e15 m",

@@ -112,6 +112,12 @@ pub fn build(big: bool) -> tempfile::TempDir {
         &format!("{JOINTS}\n0,0,0,0,0,0,0\n0.1,0.2,0.3,0.4,0.5,0.6,0.7\n"),
     );
     write("bigjoints.csv", &format!("{JOINTS}\n0,0,0,0,0,0,1e5\n"));
+    write("nan.csv", &format!("{JOINTS}\n0,0,NaN,0,0,0,0\n"));
+    write(
+        "dupcol.csv",
+        &format!("{JOINTS},left_e0\n0,0,0,0,0,0,0,0\n"),
+    );
+    write("nocol.csv", "left_s0,left_s1\n0,0\n");
     if big {
         write(
             "longcell.csv",
@@ -147,6 +153,16 @@ pub fn build(big: bool) -> tempfile::TempDir {
         ),
     );
     write("plain.urdf", &small_urdf("", true, ""));
+    let plain = small_urdf("", true, "");
+    write("broken.urdf", &plain[..plain.len() / 2]);
+    write(
+        "zeroaxis.urdf",
+        &plain.replacen("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 0\"/>", 1),
+    );
+    write(
+        "dupjoint.urdf",
+        &plain.replacen("name=\"j2\"", "name=\"j1\"", 1),
+    );
     write(
         "floating.urdf",
         &small_urdf("", true, "")
