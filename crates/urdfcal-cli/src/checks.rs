@@ -6,6 +6,7 @@
 //! * a joint value in a poses or sweeps file, or a corrections `rpy` angle, beyond
 //!   ±[`MAX_JOINT_VALUE`] (1e4 rad, or m for prismatic joints);
 //! * a noise or σ flag beyond [`MAX_SIGMA_MM`] (1 m), or negative (0 is noise-free);
+//!   `--sigma-rot-mrad` beyond [`MAX_SIGMA_MRAD`] (1 rad);
 //!
 //! Warnings (stderr, the run goes on): `xacro:` elements in a URDF (they are not
 //! expanded), a revolute joint without `<limit>`.
@@ -21,6 +22,8 @@ pub const MAX_COORD_M: f64 = 100.0;
 pub const MAX_JOINT_VALUE: f64 = 1e4;
 /// Largest plausible noise or σ, millimetres (1 m).
 pub const MAX_SIGMA_MM: f64 = 1000.0;
+/// Largest plausible orientation σ, milliradians (1 rad).
+pub const MAX_SIGMA_MRAD: f64 = 1000.0;
 
 /// Refuses a URDF with a joint origin beyond [`MAX_COORD_M`]; warns about `xacro:`
 /// elements and revolute joints without `<limit>`.
@@ -175,4 +178,19 @@ pub fn sigma_mm(flag: &str, mm: f64) -> CliResult<f64> {
         ));
     }
     Ok(mm * 1e-3)
+}
+
+/// An orientation σ flag in milliradians: 0 up to [`MAX_SIGMA_MRAD`]; returns radians.
+pub fn sigma_mrad(flag: &str, mrad: f64) -> CliResult<f64> {
+    if !(mrad.is_finite() && (0.0..=MAX_SIGMA_MRAD).contains(&mrad)) {
+        return Err(CliError::with_hint(
+            format!(
+                "{flag} must be a number from 0 to {} mrad (1 rad), got {}",
+                fmt_num(MAX_SIGMA_MRAD),
+                fmt_num(mrad)
+            ),
+            format!("{flag} is in milliradians, e.g. {flag} 5"),
+        ));
+    }
+    Ok(mrad * 1e-3)
 }

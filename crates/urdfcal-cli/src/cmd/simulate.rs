@@ -62,6 +62,7 @@ impl SimArgs {
         ] {
             crate::checks::sigma_mm(name, v)?;
         }
+        crate::checks::sigma_mrad("--sigma-rot-mrad", self.sigma_rot_mrad)?;
         Ok(SimOptions {
             n_identify: self.n_identify,
             n_validate: self.n_validate,

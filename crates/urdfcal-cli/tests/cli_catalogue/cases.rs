@@ -383,6 +383,12 @@ pub fn simulate() -> Vec<Case> {
             &["--n-identify must be at least 1"],
         ),
         case(
+            "--sigma-rot-mrad beyond 1 rad",
+            "simulate --out s --scenario random --sigma-rot-mrad 1e5",
+            2,
+            &["--sigma-rot-mrad", "100000", "1000 mrad"],
+        ),
+        case(
             "--sigma-pos-mm beyond 1 m",
             "simulate --out s --scenario random --sigma-pos-mm 5000",
             2,
