@@ -45,6 +45,11 @@ pub fn urdf(urdf: &Urdf) -> CliResult {
             ));
         }
     }
+    // A command may load its URDF twice (study): warn once per process.
+    static WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    if WARNED.swap(true, std::sync::atomic::Ordering::Relaxed) {
+        return Ok(());
+    }
     warn_xacro(urdf);
     for j in &urdf.joints {
         if j.kind == JointKind::Revolute && j.limit.is_none() {

@@ -33,7 +33,11 @@ pub fn run(a: Args) -> CliResult {
         .check()?;
     let urdf = match &a.urdf {
         None => urdfcal::urdf::Urdf::baxter(),
-        Some(p) => urdfcal::urdf::Urdf::from_file(p)?,
+        Some(p) => {
+            let urdf = urdfcal::urdf::Urdf::from_file(p)?;
+            crate::checks::urdf(&urdf)?;
+            urdf
+        }
     };
     let file = a.corrections.display().to_string();
     let text = std::fs::read_to_string(&a.corrections)

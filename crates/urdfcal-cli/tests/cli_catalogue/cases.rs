@@ -129,6 +129,12 @@ pub fn apply() -> Vec<Case> {
             &["wrote out.urdf"],
         ),
         case(
+            "a URDF origin of 1e15 m",
+            "apply --urdf far.urdf --corrections c_bom.json --out out.urdf",
+            2,
+            &["far.urdf:", "1e15"],
+        ),
+        case(
             "--out over --corrections",
             "apply --urdf nominal.urdf --corrections c_bom.json --out c_bom.json",
             2,
