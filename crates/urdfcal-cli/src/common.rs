@@ -160,7 +160,7 @@ pub struct RobotArgs {
 pub struct ToolArgs {
     /// Tool point in the tip link frame, metres, e.g. `0.003,0.004,0.162` or
     /// `-0.01,0,0.1`. Default: 0,0,0.
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_tool, allow_hyphen_values = true)]
     pub tool: Option<[f64; 3]>,
 }
 
@@ -168,6 +168,19 @@ impl ToolArgs {
     pub fn point(&self) -> nalgebra::Vector3<f64> {
         let t = self.tool.unwrap_or([0.0; 3]);
         nalgebra::Vector3::new(t[0], t[1], t[2])
+    }
+}
+
+/// [`parse_vec3`] within the plausibility limit of [`crate::checks::MAX_COORD_M`].
+pub fn parse_tool(s: &str) -> Result<[f64; 3], String> {
+    let v = parse_vec3(s)?;
+    match crate::checks::tool(&v) {
+        Ok(()) => Ok(v),
+        Err(CliError::Input { message, hint }) => Err(match hint {
+            Some(h) => format!("{message} (hint: {h})"),
+            None => message,
+        }),
+        Err(CliError::Internal(e)) => Err(e.to_string()),
     }
 }
 
@@ -203,7 +216,11 @@ impl RobotArgs {
     pub fn load_urdf(&self) -> CliResult<Urdf> {
         match &self.urdf {
             None => Ok(Urdf::baxter()),
-            Some(p) => Ok(Urdf::from_file(p)?),
+            Some(p) => {
+                let urdf = Urdf::from_file(p)?;
+                crate::checks::urdf(&urdf)?;
+                Ok(urdf)
+            }
         }
     }
 
@@ -222,7 +239,7 @@ impl RobotArgs {
             (None, false) => {
                 let roots = urdf.root_links();
                 match roots.as_slice() {
-                    [r] => r.to_string(),
+                    [r] => below_free_joints(urdf, r),
                     _ => {
                         return Err(CliError::with_hint(
                             format!(
@@ -259,6 +276,31 @@ impl RobotArgs {
             }
         };
         Ok((base, tip))
+    }
+}
+
+/// The default base below root link `root`: while the root's only joint is floating or
+/// planar (a mobile base, a free-flying body: no calibrated chain can contain it), its
+/// child link, with a note naming the joint.
+fn below_free_joints(urdf: &Urdf, root: &str) -> String {
+    use urdfcal::urdf::JointKind;
+    let mut base = root.to_string();
+    loop {
+        let children: Vec<_> = urdf.child_joints(&base).collect();
+        match children.as_slice() {
+            [j] if matches!(j.kind, JointKind::Floating | JointKind::Planar) => {
+                eprintln!(
+                    "note: {}: the root joint '{}' is {}: the chain starts at its child '{}' \
+                     (choose another with --base)",
+                    urdf.file_name,
+                    j.name,
+                    j.kind.as_str(),
+                    j.child
+                );
+                base = j.child.clone();
+            }
+            _ => return base,
+        }
     }
 }
 
@@ -305,6 +347,16 @@ fn chain_error(urdf: &Urdf, base: &str, e: urdfcal::model::ChainError) -> CliErr
         ChainError::NoPath { reachable, .. } if reachable.is_empty() => Some(format!(
             "no link hangs below the base '{base}': choose another --base"
         )),
+        ChainError::UnsupportedJoint { joint, .. } => {
+            let below = urdf
+                .joint(joint)
+                .map(|j| j.child.clone())
+                .unwrap_or_default();
+            Some(format!(
+                "a chain cannot contain the {} joint '{joint}': start it below, with --base {below}",
+                urdf.joint(joint).map_or("floating", |j| j.kind.as_str())
+            ))
+        }
         ChainError::NoPath { .. } => Some(format!(
             "choose --tip among the links reachable from '{base}' (listed above)"
         )),
@@ -546,6 +598,7 @@ impl Staging {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
         };
+        remove_stale(&dir, &name);
         let (tmp, mut file) =
             create_new(|n| dir.join(format!(".{name}.{}.{n}.tmp", std::process::id())))
                 .map_err(|e| cannot_write(o.path, e))?;
@@ -631,6 +684,66 @@ impl Drop for Staging {
     }
 }
 
+/// Removes the temporary files a killed run left for target `name` in `dir`: named
+/// `.{name}.{pid}.{n}.tmp` (as [`Staging::stage`] names them) by a process that no longer
+/// runs (unix: `kill(pid, 0)` fails with ESRCH), with a note naming each. Elsewhere, or
+/// when the process may still run, the file is only named in a note.
+fn remove_stale(dir: &Path, name: &str) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let prefix = format!(".{name}.");
+    for e in entries.flatten() {
+        let file = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = file
+            .strip_prefix(&prefix)
+            .and_then(|r| r.strip_suffix(".tmp"))
+        else {
+            continue;
+        };
+        let Some((pid, n)) = rest.split_once('.') else {
+            continue;
+        };
+        let (Ok(pid), Ok(_)) = (pid.parse::<u32>(), n.parse::<u32>()) else {
+            continue;
+        };
+        if pid == std::process::id() {
+            continue;
+        }
+        let path = e.path();
+        if process_is_gone(pid) && std::fs::remove_file(&path).is_ok() {
+            eprintln!(
+                "note: removed {}, a temporary file left by an interrupted run",
+                path.display()
+            );
+        } else {
+            eprintln!(
+                "note: {} looks like a temporary file of another run (process {pid}); \
+                 remove it if no urdfcal is running",
+                path.display()
+            );
+        }
+    }
+}
+
+/// Whether process `pid` surely no longer exists.
+fn process_is_gone(pid: u32) -> bool {
+    #[cfg(unix)]
+    {
+        let Ok(pid) = libc::pid_t::try_from(pid) else {
+            return false;
+        };
+        // SAFETY: signal 0 only checks whether the process exists; nothing is sent.
+        let r = unsafe { libc::kill(pid, 0) };
+        r != 0 && std::io::Error::last_os_error().raw_os_error() == Some(libc::ESRCH)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = pid;
+        false
+    }
+}
+
 /// Creates the first of `name(0)`, `name(1)`, ... that does not exist yet (never
 /// opening an existing file).
 fn create_new(name: impl Fn(u32) -> PathBuf) -> std::io::Result<(PathBuf, std::fs::File)> {
@@ -652,6 +765,31 @@ fn create_new(name: impl Fn(u32) -> PathBuf) -> std::io::Result<(PathBuf, std::f
 /// Reports ignored CSV columns once on stderr.
 pub fn note_ignored(file: &str, columns: &[String]) {
     if !columns.is_empty() {
-        eprintln!("note: {file}: ignoring column(s) {}", columns.join(", "));
+        eprintln!("note: {file}: ignoring column(s) {}", short_list(columns));
+    }
+}
+
+/// At most this many items are listed in a note.
+const MAX_NOTED: usize = 10;
+
+/// `a, b, c` with at most [`MAX_NOTED`] items (each shortened by
+/// [`urdfcal::show::short_text`] when long), then "... and N more".
+pub fn short_list(items: &[String]) -> String {
+    let shown: Vec<String> = items
+        .iter()
+        .take(MAX_NOTED)
+        .map(|c| {
+            if c.chars().count() > urdfcal::show::MAX_SHOWN_CHARS {
+                urdfcal::show::short_text(c)
+            } else {
+                c.clone()
+            }
+        })
+        .collect();
+    let more = items.len().saturating_sub(MAX_NOTED);
+    if more > 0 {
+        format!("{} ... and {more} more", shown.join(", "))
+    } else {
+        shown.join(", ")
     }
 }

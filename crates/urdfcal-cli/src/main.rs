@@ -4,8 +4,10 @@
 //! with a `hint:` line where the fix is known), 3 a fit `calibrate` refuses as unusable
 //! (written only with `--force`, which still exits 3), 1 internal failure.
 
+mod checks;
 mod cmd;
 mod common;
+mod json;
 mod table;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};

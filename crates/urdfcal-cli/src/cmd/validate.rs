@@ -39,6 +39,9 @@ pub fn read_report(path: &Path) -> CliResult<CalibrationReport> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::input(format!("{file}: cannot read: {e}")))?;
+    let hint = "pass a report written by `urdfcal calibrate --report`";
+    // Syntax, truncation and duplicate keys first; then the typed read, with its line.
+    crate::json::parse(&file, &text, hint)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     serde_json::from_str(text).map_err(|e| {
         CliError::with_hint(
@@ -47,7 +50,7 @@ pub fn read_report(path: &Path) -> CliResult<CalibrationReport> {
                 e.line(),
                 e.column()
             ),
-            "pass a report written by `urdfcal calibrate --report`",
+            hint,
         )
     })
 }
@@ -74,6 +77,7 @@ pub fn run(a: Args) -> CliResult {
     }
     let names = chain.joint_names();
     let poses = PoseSet::from_path(&a.poses, &names)?;
+    crate::checks::joint_values(&poses, "--poses")?;
     note_ignored(poses.file(), poses.ignored_columns());
     let kin = chain.kinematics(params.as_slice());
     let errs = PoseErrors::of(&kin, &poses);
