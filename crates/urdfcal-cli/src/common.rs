@@ -180,6 +180,7 @@ pub fn parse_tool(s: &str) -> Result<[f64; 3], String> {
             Some(h) => format!("{message} (hint: {h})"),
             None => message,
         }),
+        Err(CliError::Refused { message, .. }) => Err(message),
         Err(CliError::Internal(e)) => Err(e.to_string()),
     }
 }

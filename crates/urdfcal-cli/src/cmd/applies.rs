@@ -33,7 +33,7 @@ impl EstimateArgs {
             ("--kf-r", self.kf_r.is_some(), &[Kf, AxisKf]),
             (
                 "--params",
-                self.params != "positions,orientations,tool",
+                self.params.is_some(),
                 &[Lm, Ekf],
             ),
             ("--robust", self.robust.is_some(), &[Lm]),
