@@ -31,11 +31,7 @@ impl EstimateArgs {
             ("--kf-p0", self.kf_p0.is_some(), &[Kf, AxisKf]),
             ("--kf-q", self.kf_q.is_some(), &[Kf, AxisKf]),
             ("--kf-r", self.kf_r.is_some(), &[Kf, AxisKf]),
-            (
-                "--params",
-                self.params.is_some(),
-                &[Lm, Ekf],
-            ),
+            ("--params", self.params.is_some(), &[Lm, Ekf]),
             ("--robust", self.robust.is_some(), &[Lm]),
             ("--max-iterations", self.max_iterations != 100, &[Lm]),
             ("--no-axis-priors", self.no_axis_priors, &[Lm]),

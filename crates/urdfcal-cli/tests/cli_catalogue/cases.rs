@@ -193,6 +193,12 @@ pub fn calibrate() -> Vec<Case> {
             &["wrote o.urdf"],
         ),
         case(
+            "sigma 0 claimed for noisy data: refused as not usable",
+            "calibrate {R} --poses sig0noisy.csv --method lm --out o.urdf",
+            3,
+            &["not usable", "the wrong σ", "nothing was written"],
+        ),
+        case(
             "a negative sigma in the file",
             "calibrate {R} --poses negsig.csv --method lm --out o.urdf",
             2,

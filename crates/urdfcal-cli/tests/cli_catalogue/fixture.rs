@@ -95,13 +95,22 @@ pub fn build(big: bool) -> tempfile::TempDir {
             + "\n"
     };
     assert!(header.split(',').nth(10) == Some("sigma"), "{header}");
+    // sigma 0 on noise-free data (a second simulation, without noise: it writes no
+    // sigma column), and sigma 0 claimed for noisy data (a wrong σ).
+    urdfcal()
+        .current_dir(d)
+        .args(["simulate", "--out", "nf", "--noise-mm", "0"])
+        .args(["--n-identify", "30", "--n-validate", "10"])
+        .assert()
+        .success();
+    let nf_identify = read("nf/identify.csv");
+    let nf_validate = read("nf/validate.csv");
+    std::fs::remove_dir_all(d.join("nf")).unwrap();
+    write("sig0.csv", &add_column(&nf_identify, "sigma", "0"));
+    write("vsig0.csv", &add_column(&nf_validate, "sigma", "0"));
     write(
-        "sig0.csv",
+        "sig0noisy.csv",
         &add_column(&strip_sigma(&identify), "sigma", "0"),
-    );
-    write(
-        "vsig0.csv",
-        &add_column(&strip_sigma(&validate), "sigma", "0"),
     );
     write("bigq.csv", &replace_cell(&identify, 3, 1, "1e308"));
     write("negsig.csv", &replace_cell(&identify, 2, 10, "-0.001"));

@@ -15,7 +15,11 @@
 //! 1.5382, the median of `‖r‖` for a 3-D standard normal `r` (√ of the χ²₃ median
 //! 2.3660), which is ≈ 1 when σ is right whatever a minority of outliers does.
 //!
-//! Both compare with the stated σ, never with the a-posteriori one (which would scale
+//! Both compare with the stated σ, but never with less than [`MIN_TEST_SIGMA_M`] =
+//! 10 µm per axis: residuals of a few micrometres (the linearisation error of one EKF
+//! pass, round-off) are below any arm's repeatability, so noise-free data (σ = 0,
+//! weighted with [`crate::data::SIGMA_FLOOR_M`]) are tested against 10 µm. They
+//! never compare with the a-posteriori σ (which would scale
 //! with the residuals and never refuse). The method `axis` fits no poses (it corrects
 //! orientations only and leaves the positions nominal by design: the first step of
 //! `axis+kf`) and is not tested.
@@ -41,6 +45,9 @@ pub const MAX_RESIDUAL_SCALE: f64 = 3.0;
 
 /// The median of `‖r‖` for `r` a 3-D standard normal vector: `√(χ²₃ median)`.
 pub const CHI3_MEDIAN: f64 = 1.538_172;
+
+/// The smallest σ per axis (m) the test compares residuals with (module docs).
+pub const MIN_TEST_SIGMA_M: f64 = 1e-5;
 
 /// Largest ratio of the validation mean error to the stated noise floor of a usable fit.
 pub const MAX_FLOOR_RATIO: f64 = 5.0;
@@ -92,6 +99,21 @@ impl Usability {
             Some(p) if robust => robust_scale(chain, cal, p, sigma_m),
             _ => cal.residual_scale,
         };
+        // Below MIN_TEST_SIGMA_M the residuals are compared with it instead.
+        let scale = match identify.filter(|p| !p.is_empty()) {
+            Some(p) => {
+                let sig = p.sigmas(sigma_m);
+                let rms = (sig.iter().map(|s| s * s).sum::<f64>() / sig.len() as f64).sqrt();
+                scale.map(|s| {
+                    if rms < MIN_TEST_SIGMA_M {
+                        s * rms / MIN_TEST_SIGMA_M
+                    } else {
+                        s
+                    }
+                })
+            }
+            None => scale,
+        };
         if let Some(s) = scale.filter(|s| tested && (s.is_nan() || *s > MAX_RESIDUAL_SCALE)) {
             reasons.push(format!(
                 "the residuals are {s:.1} times the stated σ on the identification poses \
@@ -103,7 +125,7 @@ impl Usability {
             let kin = chain.kinematics(cal.params.as_slice());
             let mean = PoseErrors::of(&kin, v).summary().vs_measured.mean_m;
             let floor = (0..v.len())
-                .map(|i| noise_floor_mean(v.sigma_of(i, sigma_m)))
+                .map(|i| noise_floor_mean(v.sigma_of(i, sigma_m).max(MIN_TEST_SIGMA_M)))
                 .sum::<f64>()
                 / v.len() as f64;
             if tested && (mean.is_nan() || mean > MAX_FLOOR_RATIO * floor) {
