@@ -85,9 +85,11 @@ impl std::fmt::Display for AxisWarning {
                 condition,
             } => write!(
                 f,
-                "the plane is nearly vertical (|n_z| = {normal_z:.3}, condition number \
-                 {condition:.1e}): the regression plane's normal is unreliable; use the \
-                 total least-squares fit"
+                "the sweep's plane is nearly vertical (its normal, the axis, is {:.2} deg \
+                 from horizontal; condition number {condition:.1e}): the regression \
+                 plane's normal is unreliable (errors of tens to hundreds of mrad); use the \
+                 total least-squares fit (--plane-fit tls)",
+                normal_z.clamp(0.0, 1.0).asin().to_degrees()
             ),
             AxisWarning::NonMonotonicSweep {
                 backward_steps,
@@ -110,7 +112,8 @@ impl std::fmt::Display for AxisWarning {
             ),
             AxisWarning::CircleNotConverged { iterations } => write!(
                 f,
-                "the circle fit did not converge in {iterations} iterations"
+                "the circle fit did not converge in {iterations} iterations: the centre \
+                 and radius may be off (the direction comes from the plane and is kept)"
             ),
         }
     }
@@ -134,7 +137,9 @@ pub struct AxisFit {
     pub circle_rms: f64,
     /// Number of points.
     pub n_points: usize,
-    /// Angle swept about the axis from the first to the last point in angle order (rad).
+    /// Angle swept about the axis from the first to the last point in angle order
+    /// (rad): the sum of the steps between consecutive points, each unwrapped by the
+    /// recorded joint angles when they are given (so a sweep may exceed 2π).
     pub sweep: f64,
     /// Range of the given joint angles (rad), if given.
     pub commanded_sweep: Option<f64>,
@@ -210,6 +215,39 @@ fn check_options(opts: &AxisFitOptions) -> Result<(), AxisError> {
     Ok(())
 }
 
+/// The geometric steps `step` (each in `(-π, π]`, about the current plane normal,
+/// between the points `order[k]` and `order[k + 1]`) unwrapped by the recorded joint
+/// angles `a`: with `d_k = a[order[k+1]] - a[order[k]]` and the plane normal's sense
+/// `s = ±1` relative to the joint axis, each step becomes
+/// `φ_k + 2π·round((s·d_k − φ_k) / 2π)`, the value nearest the commanded step; `s` is
+/// the sense whose unwrapped steps are nearer the commanded ones (least squares). A
+/// step of more than 180° (a sweep at -360/-72/+216/+360°) is then read as recorded
+/// instead of as its complement.
+fn unwrap_steps(step: &[f64], order: &[usize], a: &[f64]) -> Vec<f64> {
+    use std::f64::consts::TAU;
+    let commanded: Vec<f64> = order.windows(2).map(|w| a[w[1]] - a[w[0]]).collect();
+    let unwrap = |s: f64| -> (Vec<f64>, f64) {
+        let mut cost = 0.0;
+        let out = step
+            .iter()
+            .zip(&commanded)
+            .map(|(&phi, &d)| {
+                let u = phi + TAU * ((s * d - phi) / TAU).round();
+                cost += (u - s * d).powi(2);
+                u
+            })
+            .collect();
+        (out, cost)
+    };
+    let (plus, cost_plus) = unwrap(1.0);
+    let (minus, cost_minus) = unwrap(-1.0);
+    if cost_plus <= cost_minus {
+        plus
+    } else {
+        minus
+    }
+}
+
 /// Fits a joint axis to the points swept by one joint (see the module docs).
 ///
 /// `points` are in the measurement frame (m). The joint angle must increase along the
@@ -233,7 +271,8 @@ pub fn fit_axis(
             n,
             needed: 4,
             reason: "3 points fit plane and circle exactly, so the noise cannot be \
-                     estimated (give AxisFitOptions::sigma)",
+                     estimated: measure more points, or state the plane-fit noise \
+                     (--axis-sigma-mm on the command line, AxisFitOptions::sigma in the library)",
         });
     }
     let order: Vec<usize> = match angles {
@@ -272,6 +311,9 @@ pub fn fit_axis(
             .collect()
     };
     let mut step = steps(&q, &circle.centre);
+    if let Some(a) = angles {
+        step = unwrap_steps(&step, &order, a);
+    }
     let total: f64 = step.iter().sum();
     if total < 0.0 {
         plane = plane.flipped();

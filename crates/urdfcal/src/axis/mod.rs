@@ -11,7 +11,10 @@
 //!    the points ordered by **increasing joint angle**, the signed angle
 //!    `φ = Σ_k atan2(((q_k - c) × (q_{k+1} - c)) · n, (q_k - c) · (q_{k+1} - c))` over all
 //!    consecutive pairs must be positive (the paper's eq. 7-8 use three points only);
-//!    `|φ|` is the swept angle;
+//!    `|φ|` is the swept angle. When the recorded joint angles are given, each step
+//!    (which `atan2` folds into `(-π, π]`) is first unwrapped to the multiple of 2π
+//!    nearest the recorded step, so steps beyond 180° and sweeps beyond 360° are read
+//!    as recorded (`fit::unwrap_steps`);
 //! 3. the circle in plane coordinates ([`fit_circle_2d`]): centre = a point on the axis,
 //!    radius, RMS residual;
 //! 4. the direction covariance. To first order the TLS normal error is
@@ -63,6 +66,6 @@ pub use plane::{
     REGRESSION_SINGULAR_CONDITION,
 };
 pub use sweeps::{
-    fit_sweeps, measure_axes, orient_joints, JointAxis, JointMeasurement, SweepAxes, SweepError,
-    SweepFit,
+    fit_each_sweep, fit_sweeps, measure_axes, orient_joints, JointAxis, JointMeasurement,
+    SkippedSweep, SweepAxes, SweepError, SweepFit,
 };

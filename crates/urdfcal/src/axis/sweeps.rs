@@ -35,12 +35,44 @@ pub struct JointMeasurement {
     pub q: Vec<f64>,
 }
 
+/// A sweep group that could not be used, and why (in words, with units).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SkippedSweep {
+    /// The swept joint.
+    pub joint: String,
+    /// The reflector, when the file names several.
+    pub target: Option<String>,
+    /// First and last line of the group's rows.
+    pub lines: (usize, usize),
+    /// Number of points.
+    pub n_points: usize,
+    /// Why the group was skipped.
+    pub reason: String,
+}
+
+impl std::fmt::Display for SkippedSweep {
+    /// `the sweep of 'j' (target 't', lines 2..9, 3 points) is skipped: reason`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "the sweep of '{}' (", self.joint)?;
+        if let Some(t) = &self.target {
+            write!(f, "target '{t}', ")?;
+        }
+        write!(
+            f,
+            "lines {}..{}, {} points) is skipped: {}",
+            self.lines.0, self.lines.1, self.n_points, self.reason
+        )
+    }
+}
+
 /// Every sweep's fit, each swept joint's combined axis (chain order), and the revolute
 /// joints without a sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepAxes {
-    /// One fit per sweep, in file order.
+    /// One fit per usable sweep, in file order.
     pub fits: Vec<SweepFit>,
+    /// The sweep groups that could not be used (skipped, the others used).
+    pub skipped: Vec<SkippedSweep>,
     /// One measurement per swept joint, in chain order.
     pub joints: Vec<JointMeasurement>,
     /// Revolute joints without a sweep.
@@ -91,13 +123,84 @@ pub enum SweepError {
         /// Why.
         source: AxisError,
     },
+    /// No sweep group of the file can be used.
+    #[error("{file}: no usable sweep: {}", list_skipped(.skipped))]
+    NoUsableSweep {
+        /// The sweeps file.
+        file: String,
+        /// Every group, with the reason it was skipped.
+        skipped: Vec<SkippedSweep>,
+    },
     /// The measured axes could not be turned into orientations.
     #[error(transparent)]
     Orient(#[from] OrientError),
 }
 
-/// Fits every sweep of `sweeps` and combines the targets of each joint (weighted by
-/// each fit's covariance).
+fn list_skipped(skipped: &[SkippedSweep]) -> String {
+    let shown: Vec<String> = skipped.iter().take(10).map(|s| s.to_string()).collect();
+    let more = skipped.len().saturating_sub(10);
+    if more > 0 {
+        format!("{}; and {more} more", shown.join("; "))
+    } else {
+        shown.join("; ")
+    }
+}
+
+/// Fits every sweep group of `sweeps` on its own, without a chain: a group that cannot
+/// be used (another joint moving, fewer than 3 distinct points
+/// ([`crate::data::Sweep::unusable`]), or any fit error but an invalid option: too few
+/// points to estimate the noise, too short an arc, collinear points, ...) is skipped
+/// with the reason and the rest is fitted. Returns the fits with the index of their
+/// sweep, and the skipped groups. Errors: an invalid option; no usable group at all.
+pub fn fit_each_sweep(
+    sweeps: &SweepSet,
+    opts: &AxisFitOptions,
+) -> Result<(Vec<(usize, AxisFit)>, Vec<SkippedSweep>), SweepError> {
+    let mut fits = Vec::with_capacity(sweeps.sweeps.len());
+    let mut skipped = Vec::new();
+    for (k, s) in sweeps.sweeps.iter().enumerate() {
+        let reason = match s.unusable(&sweeps.joint_names) {
+            Some(r) => r,
+            None => match fit_axis(&s.points, Some(&s.angles), opts) {
+                Ok(fit) => {
+                    fits.push((k, fit));
+                    continue;
+                }
+                Err(e @ AxisError::InvalidOption { .. }) => {
+                    return Err(SweepError::Fit {
+                        file: sweeps.file.clone(),
+                        joint: s.joint.clone(),
+                        target: s
+                            .target
+                            .as_ref()
+                            .map(|t| format!(" (target '{t}')"))
+                            .unwrap_or_default(),
+                        source: e,
+                    })
+                }
+                Err(e) => e.to_string(),
+            },
+        };
+        skipped.push(SkippedSweep {
+            joint: s.joint.clone(),
+            target: s.target.clone(),
+            lines: s.line_range(),
+            n_points: s.len(),
+            reason,
+        });
+    }
+    if fits.is_empty() {
+        return Err(SweepError::NoUsableSweep {
+            file: sweeps.file.clone(),
+            skipped,
+        });
+    }
+    Ok((fits, skipped))
+}
+
+/// Fits every sweep of `sweeps` ([`fit_each_sweep`]: unusable groups are skipped and
+/// listed in [`SweepAxes::skipped`]) and combines the targets of each joint (weighted
+/// by each fit's covariance).
 pub fn fit_sweeps(
     chain: &Chain,
     sweeps: &SweepSet,
@@ -114,24 +217,16 @@ pub fn fit_sweeps(
         });
     }
     let dof = chain.dof();
-    let mut fits = Vec::with_capacity(sweeps.sweeps.len());
-    for s in &sweeps.sweeps {
-        let fit = fit_axis(&s.points, Some(&s.angles), opts).map_err(|e| SweepError::Fit {
-            file: sweeps.file.clone(),
-            joint: s.joint.clone(),
-            target: s
-                .target
-                .as_ref()
-                .map(|t| format!(" (target '{t}')"))
-                .unwrap_or_default(),
-            source: e,
-        })?;
-        fits.push(SweepFit {
-            joint: s.joint.clone(),
-            target: s.target.clone(),
+    let (fitted, skipped) = fit_each_sweep(sweeps, opts)?;
+    let index: Vec<usize> = fitted.iter().map(|(k, _)| *k).collect();
+    let fits: Vec<SweepFit> = fitted
+        .into_iter()
+        .map(|(k, fit)| SweepFit {
+            joint: sweeps.sweeps[k].joint.clone(),
+            target: sweeps.sweeps[k].target.clone(),
             fit,
-        });
-    }
+        })
+        .collect();
     let mut joints = Vec::new();
     for (j, cj) in chain.joints.iter().enumerate() {
         let mine: Vec<usize> = (0..fits.len())
@@ -148,8 +243,8 @@ pub fn fit_sweeps(
             })?;
             (c.axis, Some(c.agreement))
         };
-        // The fits are in file order, one per sweep: `first` is this joint's first sweep.
-        let sweep = &sweeps.sweeps[first];
+        // The fits are in file order: `first` is this joint's first usable sweep.
+        let sweep = &sweeps.sweeps[index[first]];
         joints.push(JointMeasurement {
             joint: j,
             estimate,
@@ -161,11 +256,12 @@ pub fn fit_sweeps(
         .joints
         .iter()
         .filter(|cj| cj.motion == Motion::Revolute)
-        .filter(|cj| !sweeps.sweeps.iter().any(|s| s.joint == cj.name))
+        .filter(|cj| !fits.iter().any(|s| s.joint == cj.name))
         .map(|cj| cj.name.clone())
         .collect();
     Ok(SweepAxes {
         fits,
+        skipped,
         joints,
         unswept,
     })

@@ -21,6 +21,7 @@ pub(super) fn axes(
     let measured = fit_sweeps(chain, sweeps, &opts.axis)?;
     out.axes = orient_joints(chain, &mut out.params, &measured)?;
     out.sweeps = measured.fits;
+    out.skipped_sweeps = measured.skipped;
     out.unswept = measured.unswept;
     Ok(())
 }

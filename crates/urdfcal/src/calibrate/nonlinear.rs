@@ -132,6 +132,7 @@ pub(super) fn run(
         if let Some(s) = sweeps {
             let (measured, p) = axis_priors(chain, s, &opts.axis, nl.axis_min_std_rad)?;
             out.sweeps = measured.fits;
+            out.skipped_sweeps = measured.skipped;
             out.unswept = measured.unswept;
             priors = p;
         }

@@ -27,8 +27,10 @@ pub struct Calibration {
     /// The filter's estimate of each estimated parameter after each pose
     /// (`estimated.len() × (poses + 1)`, column 0 the start).
     pub kf_history: Option<DMatrix<f64>>,
-    /// One fit per sweep.
+    /// One fit per usable sweep.
     pub sweeps: Vec<SweepFit>,
+    /// The sweep groups that could not be used, and why (the rest was used).
+    pub skipped_sweeps: Vec<crate::axis::SkippedSweep>,
     /// The measured axes and the orientations they gave (the axis methods).
     pub axes: Vec<JointAxis>,
     /// Revolute joints without a sweep: they keep their orientation.
@@ -60,6 +62,7 @@ impl Calibration {
             covariance: None,
             kf_history: None,
             sweeps: vec![],
+            skipped_sweeps: vec![],
             axes: vec![],
             unswept: vec![],
             identifiability: None,

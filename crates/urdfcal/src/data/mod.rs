@@ -14,11 +14,21 @@
 //! [`PoseSet::ignored_columns`] so that the caller can report them once.
 //! Readers reject NaN or non-numeric cells (naming the line and column), missing
 //! columns, and coordinates that look like millimetres where metres are expected.
+//! Files with other column names, joint names, units or coupled joints are read with
+//! [`ReadOptions`] ([`mapping`] states the rules); [`check_joint_values`] compares the
+//! joint values with the URDF limits.
+//!
+//! Poses are read into flat arrays (`f64` joint values and coordinates, no per-row
+//! allocation): reading a file takes the file's bytes once plus the arrays.
 
+mod limits;
+pub mod mapping;
 mod poses;
 mod sweeps;
 mod table;
 
+pub use limits::{check_joint_values, JointRangeReport, LimitExcess, DEGREES_LIMIT_RAD, LIMIT_TOLERANCE_RAD};
+pub use mapping::{AngleUnit, Coupling, LengthUnit, MappingError, ReadOptions};
 pub use poses::{write_poses, PoseSet};
 pub use sweeps::{write_sweeps, Sweep, SweepSet};
 
@@ -76,8 +86,35 @@ pub enum DataError {
         /// How to fix it, when that is known (e.g. `divide by 1000`).
         hint: Option<String>,
     },
-    /// The file as a whole is unusable (empty, no data rows, a sweep with too few
-    /// distinct points, ...).
+    /// A mapping of [`ReadOptions`] names a column the file lacks, or a joint the chain
+    /// lacks.
+    #[error("{file}: {option} '{entry}': {message}")]
+    Mapping {
+        /// The file.
+        file: String,
+        /// The option: `columns`, `joint_map` or `couple`.
+        option: &'static str,
+        /// The mapping entry, as written (`joint_1=j1`).
+        entry: String,
+        /// What is wrong, with the closest names.
+        message: String,
+    },
+    /// A joint value no URDF joint can take: a revolute, non-continuous joint beyond
+    /// ±[`DEGREES_LIMIT_RAD`] (angles in degrees?).
+    #[error("{file}:{line}: joint '{joint}': {message}{}", hint_suffix(.hint))]
+    JointValue {
+        /// The file.
+        file: String,
+        /// Line of the first such row (1-based).
+        line: usize,
+        /// The URDF joint.
+        joint: String,
+        /// What is wrong.
+        message: String,
+        /// How to fix it.
+        hint: Option<String>,
+    },
+    /// The file as a whole is unusable (empty, no data rows, ...).
     #[error("{file}: {message}")]
     Invalid {
         /// The file.

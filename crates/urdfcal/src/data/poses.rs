@@ -1,6 +1,7 @@
 //! The poses file: joint angles and the measured tool point, one row per pose.
 
-use super::table::{check_metres, Table};
+use super::mapping::{JointSource, ReadOptions};
+use super::table::{check_metres, parse_number, Records};
 use super::DataError;
 use nalgebra::Vector3;
 use std::io::Write;
@@ -172,7 +173,18 @@ impl PoseSet {
         file: &str,
         joint_names: &[&str],
     ) -> Result<PoseSet, DataError> {
-        Self::read_impl(reader, file, joint_names, true)
+        Self::read_with(reader, file, joint_names, &ReadOptions::default())
+    }
+
+    /// [`PoseSet::read`] with other column names, joint names, units or couplings
+    /// ([`ReadOptions`]); the values are converted to SI as they are read.
+    pub fn read_with<R: std::io::Read>(
+        reader: R,
+        file: &str,
+        joint_names: &[&str],
+        opts: &ReadOptions,
+    ) -> Result<PoseSet, DataError> {
+        Self::parse(Records::read(reader, file)?, joint_names, opts, true)
     }
 
     /// Reads only joint values (for forward kinematics): `x,y,z` are not required and,
@@ -182,35 +194,57 @@ impl PoseSet {
         file: &str,
         joint_names: &[&str],
     ) -> Result<PoseSet, DataError> {
-        Self::read_impl(reader, file, joint_names, false)
+        Self::read_joints_with(reader, file, joint_names, &ReadOptions::default())
+    }
+
+    /// [`PoseSet::read_joints`] with [`ReadOptions`].
+    pub fn read_joints_with<R: std::io::Read>(
+        reader: R,
+        file: &str,
+        joint_names: &[&str],
+        opts: &ReadOptions,
+    ) -> Result<PoseSet, DataError> {
+        Self::parse(Records::read(reader, file)?, joint_names, opts, false)
     }
 
     /// Reads a file from disk.
     pub fn from_path(path: &std::path::Path, joint_names: &[&str]) -> Result<PoseSet, DataError> {
-        let file = path.display().to_string();
-        let f = std::fs::File::open(path).map_err(|e| DataError::Io {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
-        Self::read(std::io::BufReader::new(f), &file, joint_names)
+        Self::from_path_with(path, joint_names, &ReadOptions::default())
     }
 
-    fn read_impl<R: std::io::Read>(
-        reader: R,
-        file: &str,
+    /// Reads a file from disk with [`ReadOptions`]. Memory: the file's bytes (one
+    /// allocation of its size) while reading, then the flat arrays.
+    pub fn from_path_with(
+        path: &std::path::Path,
         joint_names: &[&str],
+        opts: &ReadOptions,
+    ) -> Result<PoseSet, DataError> {
+        Self::parse(Records::from_path(path)?, joint_names, opts, true)
+    }
+
+    /// Reads the joint values of a file from disk with [`ReadOptions`]
+    /// ([`PoseSet::read_joints`]).
+    pub fn joints_from_path_with(
+        path: &std::path::Path,
+        joint_names: &[&str],
+        opts: &ReadOptions,
+    ) -> Result<PoseSet, DataError> {
+        Self::parse(Records::from_path(path)?, joint_names, opts, false)
+    }
+
+    fn parse(
+        t: Records,
+        joint_names: &[&str],
+        opts: &ReadOptions,
         with_positions: bool,
     ) -> Result<PoseSet, DataError> {
-        let t = Table::read(reader, file)?;
-        let hint = Some(format!(
-            "the header must name every joint of the chain: {}",
-            joint_names.join(", ")
-        ));
-        let joint_cols: Vec<usize> = joint_names
+        let file = t.file.as_str();
+        opts.check_joints(file, joint_names)?;
+        let joints = joint_columns(&t, joint_names, opts)?;
+        let mut used: Vec<usize> = joints
             .iter()
-            .map(|j| t.require(j, hint.clone()))
-            .collect::<Result<_, _>>()?;
-        let mut used: Vec<usize> = joint_cols.clone();
+            .flat_map(|j| j.terms.iter().map(|(_, c)| *c))
+            .collect();
         let mut pos_cols = None;
         let mut sigma_col = None;
         let mut truth_cols = None;
@@ -218,21 +252,26 @@ impl PoseSet {
             let cols: Vec<usize> = POSITION
                 .iter()
                 .map(|c| {
-                    t.require(
+                    required_column(
+                        &t,
+                        opts,
                         c,
-                        Some("x,y,z are the measured tool point in metres".into()),
+                        "x,y,z are the measured tool point in metres",
                     )
                 })
                 .collect::<Result<_, _>>()?;
             used.extend(&cols);
             pos_cols = Some(cols);
-            sigma_col = t.column("sigma");
+            sigma_col = optional_column(&t, opts, "sigma")?;
             used.extend(sigma_col);
-            let tc: Vec<Option<usize>> = TRUTH.iter().map(|c| t.column(c)).collect();
+            let tc: Vec<Option<usize>> = TRUTH
+                .iter()
+                .map(|c| optional_column(&t, opts, c))
+                .collect::<Result<_, _>>()?;
             if tc.iter().any(Option::is_some) {
                 let tc: Vec<usize> = TRUTH
                     .iter()
-                    .map(|c| t.require(c, Some("x_true,y_true,z_true go together".into())))
+                    .map(|c| required_column(&t, opts, c, "x_true,y_true,z_true go together"))
                     .collect::<Result<_, _>>()?;
                 used.extend(&tc);
                 truth_cols = Some(tc);
@@ -246,7 +285,8 @@ impl PoseSet {
             .map(|(_, h)| h.clone())
             .collect();
 
-        let n = t.rows.len();
+        let n = t.max_records();
+        let metres = opts.lengths.to_m();
         let mut set = PoseSet {
             file: file.to_string(),
             joint_names: joint_names.iter().map(|s| s.to_string()).collect(),
@@ -257,28 +297,37 @@ impl PoseSet {
             lines: Vec::with_capacity(n),
             ignored_columns,
         };
-        let vec3 = |row: usize, cols: &[usize]| -> Result<Vector3<f64>, DataError> {
+        let header = &t.header;
+        let number = |line: usize, rec: &csv::ByteRecord, col: usize| {
+            parse_number(file, line, &header[col], &rec[col])
+        };
+        let vec3 = |line: usize, rec: &csv::ByteRecord, cols: &[usize]| {
             let mut v = Vector3::zeros();
             for k in 0..3 {
-                v[k] = t.number(row, cols[k])?;
-                check_metres(file, t.line(row), &t.header[cols[k]], v[k])?;
+                v[k] = number(line, rec, cols[k])? * metres;
+                check_metres(file, line, &header[cols[k]], v[k])?;
             }
-            Ok(v)
+            Ok::<_, DataError>(v)
         };
-        for row in 0..n {
-            for &c in &joint_cols {
-                set.q.push(t.number(row, c)?);
+        t.for_each(|line, rec| {
+            for j in &joints {
+                let mut v = 0.0;
+                for &(sign, c) in &j.terms {
+                    v += sign * number(line, rec, c)?;
+                }
+                set.q.push(v * j.scale);
             }
             if let Some(cols) = &pos_cols {
-                set.measured.push(vec3(row, cols)?);
+                set.measured.push(vec3(line, rec, cols)?);
             }
             if let (Some(c), Some(s)) = (sigma_col, set.sigma.as_mut()) {
-                let v = t.number(row, c)?;
+                let v = number(line, rec, c)? * metres;
+                let column = header[c].clone();
                 if v <= 0.0 {
                     return Err(DataError::BadCell {
                         file: file.into(),
-                        line: t.line(row),
-                        column: "sigma".into(),
+                        line,
+                        column,
                         message: format!("sigma must be positive (metres), got {v}"),
                         hint: None,
                     });
@@ -286,8 +335,8 @@ impl PoseSet {
                 if v > 0.1 {
                     return Err(DataError::BadCell {
                         file: file.into(),
-                        line: t.line(row),
-                        column: "sigma".into(),
+                        line,
+                        column,
                         message: format!("sigma = {v} m is implausibly large: sigma is in metres"),
                         hint: Some("1 mm is 0.001".into()),
                     });
@@ -295,17 +344,116 @@ impl PoseSet {
                 s.push(v);
             }
             if let (Some(cols), Some(tr)) = (&truth_cols, set.truth.as_mut()) {
-                tr.push(vec3(row, cols)?);
+                tr.push(vec3(line, rec, cols)?);
             }
-            set.lines.push(t.line(row));
-        }
-        if n == 0 {
+            set.lines.push(line);
+            Ok(())
+        })?;
+        if set.lines.is_empty() {
             return Err(DataError::Invalid {
                 file: file.into(),
                 message: "no data rows after the header".into(),
             });
         }
         Ok(set)
+    }
+}
+
+/// One URDF joint's value: `scale · Σ sign · cell(column)`.
+struct JointColumns {
+    terms: Vec<(f64, usize)>,
+    scale: f64,
+}
+
+/// The columns of every joint of `joint_names`, through the mapping.
+fn joint_columns(
+    t: &Records,
+    joint_names: &[&str],
+    opts: &ReadOptions,
+) -> Result<Vec<JointColumns>, DataError> {
+    joint_names
+        .iter()
+        .map(|&j| {
+            let terms = match opts.joint_source(j) {
+                JointSource::Sum(terms) => {
+                    let entry = opts.joint_entry(j).map(|e| e.1).unwrap_or_default();
+                    terms
+                        .iter()
+                        .map(|(s, c)| {
+                            ReadOptions::find(&t.file, &t.header, "couple", &entry, c)
+                                .map(|i| (*s, i))
+                        })
+                        .collect::<Result<_, _>>()?
+                }
+                JointSource::Column(c) => {
+                    let i = match opts.joint_entry(j) {
+                        Some((option, entry)) => {
+                            ReadOptions::find(&t.file, &t.header, option, &entry, c)?
+                        }
+                        None => missing_joint(t, joint_names, j)?,
+                    };
+                    vec![(1.0, i)]
+                }
+            };
+            Ok(JointColumns {
+                terms,
+                scale: opts.joint_scale(j),
+            })
+        })
+        .collect()
+}
+
+/// The column of joint `j` (read under its own name), or the missing-column error with
+/// the closest header names and how to map them.
+fn missing_joint(t: &Records, joint_names: &[&str], j: &str) -> Result<usize, DataError> {
+    if let Some(i) = t.header.iter().position(|h| h == j) {
+        return Ok(i);
+    }
+    let near = crate::names::suggest(j, t.header.iter().map(String::as_str));
+    let mut hint = format!(
+        "the header must name every joint of the chain: {}",
+        joint_names.join(", ")
+    );
+    if let Some(n) = near.first() {
+        hint.push_str(&format!(
+            "; if the file's '{n}' is joint '{j}', map it (joint map {j}={n}, --joint-map on the command line)"
+        ));
+    }
+    Err(DataError::MissingColumn {
+        file: t.file.clone(),
+        column: j.to_string(),
+        hint: Some(hint),
+    })
+}
+
+/// The column of urdfcal column `name` (through `--columns`); missing: an error.
+fn required_column(
+    t: &Records,
+    opts: &ReadOptions,
+    name: &str,
+    what: &str,
+) -> Result<usize, DataError> {
+    match optional_column(t, opts, name)? {
+        Some(i) => Ok(i),
+        None => Err(DataError::MissingColumn {
+            file: t.file.clone(),
+            column: name.to_string(),
+            hint: Some(what.to_string()),
+        }),
+    }
+}
+
+/// The column of urdfcal column `name` (through `--columns`), if the file has it; a
+/// mapped column that the file lacks is an error naming the mapping.
+pub(super) fn optional_column(
+    t: &Records,
+    opts: &ReadOptions,
+    name: &str,
+) -> Result<Option<usize>, DataError> {
+    let c = opts.column(name);
+    match opts.column_entry(name) {
+        Some(entry) => ReadOptions::find(&t.file, &t.header, "columns", &entry, c).map(Some),
+        None => Ok(t.header.iter().position(|h| h == c)),
     }
 }
 

@@ -1,7 +1,9 @@
 //! The sweeps file of the screw-axis method: one joint moves at a time while a tracker
 //! measures one or more reflectors (targets) on the moving link.
 
-use super::table::{check_metres, Table};
+use super::mapping::{JointSource, ReadOptions};
+use super::poses::optional_column;
+use super::table::{check_metres, parse_number, Records};
 use super::{DataError, MOVING_TOLERANCE};
 use nalgebra::Point3;
 use std::io::Write;
@@ -36,6 +38,50 @@ impl Sweep {
     pub fn joints(&self, i: usize, dof: usize) -> &[f64] {
         &self.q[i * dof..(i + 1) * dof]
     }
+
+    /// `(first line, last line)` of the sweep's rows (`(0, 0)` when empty).
+    pub fn line_range(&self) -> (usize, usize) {
+        (
+            self.lines.first().copied().unwrap_or(0),
+            self.lines.last().copied().unwrap_or(0),
+        )
+    }
+
+    /// Why the sweep cannot be fitted before any fit, in words: a joint other than the
+    /// swept one (`names[moving]`, columns of `q` in `names` order) moving by more than
+    /// [`MOVING_TOLERANCE`], or fewer than 3 distinct points (1 nm apart).
+    pub fn unusable(&self, names: &[String]) -> Option<String> {
+        let dof = names.len();
+        let moving = names.iter().position(|n| *n == self.joint);
+        if dof > 0 && !self.is_empty() {
+            let first = self.joints(0, dof);
+            for i in 1..self.len() {
+                for (j, (&v, &f)) in self.joints(i, dof).iter().zip(first).enumerate() {
+                    if Some(j) != moving && (v - f).abs() > MOVING_TOLERANCE {
+                        return Some(format!(
+                            "joint '{}' moved from {f} (line {}) to {v} (line {}): only the \
+                             swept joint may move",
+                            names[j], self.lines[0], self.lines[i]
+                        ));
+                    }
+                }
+            }
+        }
+        let mut distinct: Vec<&Point3<f64>> = Vec::new();
+        for p in &self.points {
+            if distinct.iter().all(|d| (*d - p).norm() > 1e-9) {
+                distinct.push(p);
+                if distinct.len() >= 3 {
+                    return None;
+                }
+            }
+        }
+        Some(format!(
+            "{} distinct point(s) among {}: a plane needs at least 3",
+            distinct.len(),
+            self.len()
+        ))
+    }
 }
 
 /// All sweeps of a file, grouped by (joint, target) in order of first appearance.
@@ -51,68 +97,179 @@ pub struct SweepSet {
     pub ignored_columns: Vec<String>,
 }
 
-const RESERVED: [&str; 5] = ["joint", "target", "x", "y", "z"];
-
 impl SweepSet {
     /// Reads a sweeps file. With `joint_names` (from a URDF chain) those columns are the
     /// joint vector and other columns are ignored; without, every column other than
     /// `joint`, `target`, `x`, `y`, `z` is a joint.
+    ///
+    /// Rows are grouped by (joint, target); whether a group is usable (enough distinct
+    /// points, only the swept joint moving, a long enough arc) is decided by the axis
+    /// fit ([`crate::axis::fit_sweeps`]), which skips the unusable groups.
     pub fn read<R: std::io::Read>(
         reader: R,
         file: &str,
         joint_names: Option<&[&str]>,
     ) -> Result<SweepSet, DataError> {
-        let t = Table::read(reader, file)?;
-        let joint_col = t.require("joint", Some("it names the joint that moves".into()))?;
-        let target_col = t.column("target");
+        Self::read_with(reader, file, joint_names, &ReadOptions::default())
+    }
+
+    /// [`SweepSet::read`] with other column names, joint names, units or couplings
+    /// ([`ReadOptions`]). The `joint` cells may name the URDF joint or the file column
+    /// the joint map (or a coupling's first term) reads it from.
+    pub fn read_with<R: std::io::Read>(
+        reader: R,
+        file: &str,
+        joint_names: Option<&[&str]>,
+        opts: &ReadOptions,
+    ) -> Result<SweepSet, DataError> {
+        Self::parse(Records::read(reader, file)?, joint_names, opts)
+    }
+
+    /// Reads a file from disk.
+    pub fn from_path(
+        path: &std::path::Path,
+        joint_names: Option<&[&str]>,
+    ) -> Result<SweepSet, DataError> {
+        Self::from_path_with(path, joint_names, &ReadOptions::default())
+    }
+
+    /// Reads a file from disk with [`ReadOptions`].
+    pub fn from_path_with(
+        path: &std::path::Path,
+        joint_names: Option<&[&str]>,
+        opts: &ReadOptions,
+    ) -> Result<SweepSet, DataError> {
+        Self::parse(Records::from_path(path)?, joint_names, opts)
+    }
+
+    fn parse(
+        t: Records,
+        joint_names: Option<&[&str]>,
+        opts: &ReadOptions,
+    ) -> Result<SweepSet, DataError> {
+        let file = t.file.clone();
+        let file = file.as_str();
+        let joint_col = optional_column(&t, opts, "joint")?.ok_or_else(|| {
+            DataError::MissingColumn {
+                file: file.into(),
+                column: "joint".into(),
+                hint: Some("it names the joint that moves".into()),
+            }
+        })?;
+        let target_col = optional_column(&t, opts, "target")?;
         let xyz: Vec<usize> = ["x", "y", "z"]
             .iter()
-            .map(|c| t.require(c, Some("x,y,z are the measured point in metres".into())))
+            .map(|c| {
+                optional_column(&t, opts, c)?.ok_or_else(|| DataError::MissingColumn {
+                    file: file.into(),
+                    column: c.to_string(),
+                    hint: Some("x,y,z are the measured point in metres".into()),
+                })
+            })
             .collect::<Result<_, _>>()?;
+        let mut reserved = vec![joint_col];
+        reserved.extend(target_col);
+        reserved.extend(&xyz);
         let names: Vec<String> = match joint_names {
             Some(n) => n.iter().map(|s| s.to_string()).collect(),
-            None => t
-                .header
-                .iter()
-                .filter(|h| !RESERVED.contains(&h.as_str()))
-                .cloned()
-                .collect(),
+            None => {
+                if let Some(c) = opts.couplings.first() {
+                    return Err(DataError::Mapping {
+                        file: file.into(),
+                        option: "couple",
+                        entry: c.to_string(),
+                        message: "a coupling needs the chain's joints: give the URDF".into(),
+                    });
+                }
+                t.header
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| !reserved.contains(i))
+                    .map(|(_, h)| {
+                        opts.joint_map
+                            .iter()
+                            .find(|(_, v)| v == h)
+                            .map_or(h.clone(), |(k, _)| k.clone())
+                    })
+                    .collect()
+            }
         };
-        let hint =
-            Some("the header must name every joint; the recorded joint vector is needed".into());
-        let cols: Vec<usize> = names
+        let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        opts.check_joints(file, &name_refs)?;
+        let joints: Vec<(Vec<(f64, usize)>, f64)> = name_refs
             .iter()
-            .map(|n| t.require(n, hint.clone()))
+            .map(|&j| -> Result<_, DataError> {
+                let terms = match opts.joint_source(j) {
+                    JointSource::Sum(terms) => {
+                        let entry = opts.joint_entry(j).map(|e| e.1).unwrap_or_default();
+                        terms
+                            .iter()
+                            .map(|(s, c)| {
+                                ReadOptions::find(file, &t.header, "couple", &entry, c)
+                                    .map(|i| (*s, i))
+                            })
+                            .collect::<Result<_, _>>()?
+                    }
+                    JointSource::Column(c) => {
+                        let i = match opts.joint_entry(j) {
+                            Some((option, entry)) => {
+                                ReadOptions::find(file, &t.header, option, &entry, c)?
+                            }
+                            None => t.header.iter().position(|h| h == c).ok_or_else(|| {
+                                DataError::MissingColumn {
+                                    file: file.into(),
+                                    column: j.to_string(),
+                                    hint: Some(
+                                        "the header must name every joint; the recorded \
+                                         joint vector is needed"
+                                            .into(),
+                                    ),
+                                }
+                            })?,
+                        };
+                        vec![(1.0, i)]
+                    }
+                };
+                Ok((terms, opts.joint_scale(j)))
+            })
             .collect::<Result<_, _>>()?;
+        let used: Vec<usize> = joints
+            .iter()
+            .flat_map(|(t, _)| t.iter().map(|(_, c)| *c))
+            .collect();
         let ignored_columns = t
             .header
             .iter()
             .enumerate()
-            .filter(|(i, h)| !cols.contains(i) && !RESERVED.contains(&h.as_str()))
+            .filter(|(i, _)| !used.contains(i) && !reserved.contains(i))
             .map(|(_, h)| h.clone())
             .collect();
         let dof = names.len();
+        let metres = opts.lengths.to_m();
         let mut sweeps: Vec<Sweep> = Vec::new();
-        for row in 0..t.rows.len() {
-            let line = t.line(row);
-            let joint = t.text(row, joint_col).to_string();
+        t.for_each(|line, rec| {
+            let cell = String::from_utf8_lossy(&rec[joint_col]);
+            let joint = opts.joint_named(&cell, &names).to_string();
             let Some(jidx) = names.iter().position(|n| *n == joint) else {
+                let near = crate::names::suggest(&joint, name_refs.iter().copied());
                 return Err(DataError::BadCell {
                     file: file.into(),
                     line,
-                    column: "joint".into(),
+                    column: t.header[joint_col].clone(),
                     message: format!(
-                        "'{joint}' is not a joint of the chain (joints: {})",
+                        "'{joint}' is not a joint of the chain{} (joints: {})",
+                        super::mapping::did_you_mean(&near),
                         names.join(", ")
                     ),
                     hint: None,
                 });
             };
-            let target = target_col.map(|c| t.text(row, c).to_string());
+            let target = target_col.map(|c| String::from_utf8_lossy(&rec[c]).into_owned());
             let mut p = Point3::origin();
             for k in 0..3 {
-                p[k] = t.number(row, xyz[k])?;
-                check_metres(file, line, &t.header[xyz[k]], p[k])?;
+                let c = xyz[k];
+                p[k] = parse_number(file, line, &t.header[c], &rec[c])? * metres;
+                check_metres(file, line, &t.header[c], p[k])?;
             }
             let k = match sweeps
                 .iter()
@@ -132,60 +289,23 @@ impl SweepSet {
                 }
             };
             let s = &mut sweeps[k];
-            for (j, &c) in cols.iter().enumerate() {
-                let v = t.number(row, c)?;
-                if j != jidx && !s.lines.is_empty() {
-                    let first = s.q[j];
-                    if (v - first).abs() > MOVING_TOLERANCE {
-                        return Err(DataError::BadCell {
-                            file: file.into(),
-                            line,
-                            column: names[j].clone(),
-                            message: format!(
-                                "joint '{}' moved from {first} (line {}) to {v} during the \
-                                 sweep of '{joint}': only the swept joint may move",
-                                names[j], s.lines[0]
-                            ),
-                            hint: None,
-                        });
-                    }
+            for (terms, scale) in &joints {
+                let mut v = 0.0;
+                for &(sign, c) in terms {
+                    v += sign * parse_number(file, line, &t.header[c], &rec[c])?;
                 }
-                s.q.push(v);
+                s.q.push(v * scale);
             }
             s.angles.push(s.q[s.q.len() - dof + jidx]);
             s.points.push(p);
             s.lines.push(line);
-        }
+            Ok(())
+        })?;
         if sweeps.is_empty() {
             return Err(DataError::Invalid {
                 file: file.into(),
                 message: "no data rows after the header".into(),
             });
-        }
-        for s in &sweeps {
-            let mut distinct: Vec<&Point3<f64>> = Vec::new();
-            for p in &s.points {
-                if distinct.iter().all(|d| (*d - p).norm() > 1e-9) {
-                    distinct.push(p);
-                }
-            }
-            if distinct.len() < 3 {
-                return Err(DataError::Invalid {
-                    file: file.into(),
-                    message: format!(
-                        "the sweep of '{}'{} has {} distinct point(s) (lines {}..{}): \
-                         a plane needs at least 3",
-                        s.joint,
-                        s.target
-                            .as_ref()
-                            .map(|t| format!(" (target '{t}')"))
-                            .unwrap_or_default(),
-                        distinct.len(),
-                        s.lines[0],
-                        s.lines[s.lines.len() - 1]
-                    ),
-                });
-            }
         }
         Ok(SweepSet {
             file: file.into(),
@@ -193,19 +313,6 @@ impl SweepSet {
             sweeps,
             ignored_columns,
         })
-    }
-
-    /// Reads a file from disk.
-    pub fn from_path(
-        path: &std::path::Path,
-        joint_names: Option<&[&str]>,
-    ) -> Result<SweepSet, DataError> {
-        let file = path.display().to_string();
-        let f = std::fs::File::open(path).map_err(|e| DataError::Io {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
-        Self::read(std::io::BufReader::new(f), &file, joint_names)
     }
 
     /// Number of joint columns (the length of each joint vector).
@@ -280,21 +387,53 @@ mod tests {
     }
 
     #[test]
-    fn another_joint_moving_is_an_error() {
+    fn another_joint_moving_makes_the_group_unusable() {
         let bad = TEXT.replace("a,t1,0.1,0.5,", "a,t1,0.1,0.6,");
-        let e = SweepSet::read(bad.as_bytes(), "s.csv", Some(&["a", "b"])).unwrap_err();
-        let m = e.to_string();
-        assert!(
-            m.starts_with("s.csv:4: column 'b'") && m.contains("moved"),
-            "{m}"
-        );
+        let s = SweepSet::read(bad.as_bytes(), "s.csv", Some(&["a", "b"])).unwrap();
+        let m = s.sweeps[0].unusable(&s.joint_names).unwrap();
+        assert!(m.contains("joint 'b' moved") && m.contains("line 4"), "{m}");
+        assert_eq!(s.sweeps[1].unusable(&s.joint_names), None);
     }
 
     #[test]
-    fn too_few_points_is_an_error() {
+    fn too_few_points_make_the_group_unusable() {
         let text = "joint,a,x,y,z\na,0,1,0,0\na,0.1,0.99,0.1,0\n";
-        let e = SweepSet::read(text.as_bytes(), "s.csv", None).unwrap_err();
-        assert!(e.to_string().contains("2 distinct point(s)"), "{e}");
+        let s = SweepSet::read(text.as_bytes(), "s.csv", None).unwrap();
+        let m = s.sweeps[0].unusable(&s.joint_names).unwrap();
+        assert!(m.contains("2 distinct point(s)"), "{m}");
+    }
+
+    #[test]
+    fn mapped_columns_units_and_joint_cells() {
+        // Columns under other names, millimetres and degrees, the joint cell naming the
+        // file's column: the same set as the SI file.
+        let text = "joint,tg,j1,j2,px,py,pz\n\
+            j1,t1,0,28.6478897565412,1000,0,0\n\
+            j1,t1,5.72957795130823,28.6478897565412,995,99.8,0\n";
+        let opts = ReadOptions {
+            columns: ReadOptions::parse_columns("x=px,y=py,z=pz,target=tg").unwrap(),
+            joint_map: ReadOptions::parse_joint_map("a=j1,b=j2").unwrap(),
+            angles: super::super::AngleUnit::Deg,
+            lengths: super::super::LengthUnit::Mm,
+            ..Default::default()
+        };
+        let s = SweepSet::read_with(text.as_bytes(), "s.csv", Some(&["a", "b"]), &opts).unwrap();
+        assert_eq!(s.sweeps[0].joint, "a");
+        assert_eq!(s.sweeps[0].target.as_deref(), Some("t1"));
+        assert!((s.sweeps[0].angles[1] - 0.1).abs() < 1e-14);
+        assert!((s.sweeps[0].q[1] - 0.5).abs() < 1e-14);
+        assert!((s.sweeps[0].points[1].y - 0.0998).abs() < 1e-15);
+        let bad = ReadOptions {
+            joint_map: ReadOptions::parse_joint_map("a=j11,b=j2").unwrap(),
+            ..opts
+        };
+        let e = SweepSet::read_with(text.as_bytes(), "s.csv", Some(&["a", "b"]), &bad)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("joint_map 'a=j11'") && e.contains("did you mean 'j1'"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -2,68 +2,31 @@
 
 use super::DataError;
 
-/// A CSV file read into memory: the header, and each record's cells with its line.
+/// A CSV file read into memory: the header, and each record's cells with its line
+/// (the tests' view of [`Records`]).
+#[cfg(test)]
 pub(crate) struct Table {
     pub file: String,
     pub header: Vec<String>,
     pub rows: Vec<(usize, Vec<String>)>,
 }
 
+#[cfg(test)]
 impl Table {
-    pub fn read<R: std::io::Read>(mut reader: R, file: &str) -> Result<Table, DataError> {
-        let mut raw = Vec::new();
-        reader.read_to_end(&mut raw).map_err(|e| DataError::Io {
-            file: file.to_string(),
-            message: e.to_string(),
-        })?;
-        let text = lf_line_ends(&raw);
-        let mut rdr = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .flexible(false)
-            .from_reader(&text[..]);
-        let io_err = |e: csv::Error| {
-            let line = e.position().map(|p| p.line() as usize);
-            DataError::Io {
-                file: match line {
-                    Some(l) => format!("{file}:{l}"),
-                    None => file.to_string(),
-                },
-                message: e.to_string(),
-            }
-        };
-        let header: Vec<String> = rdr
-            .headers()
-            .map_err(io_err)?
-            .iter()
-            .map(str::to_string)
-            .collect();
-        if header.iter().all(|h| h.is_empty()) {
-            return Err(DataError::Invalid {
-                file: file.into(),
-                message: "the file is empty: expected a header row naming the columns".into(),
-            });
-        }
-        for (i, h) in header.iter().enumerate() {
-            if header[..i].contains(h) {
-                return Err(DataError::DuplicateColumn {
-                    file: file.into(),
-                    column: h.clone(),
-                });
-            }
-        }
+    pub fn read<R: std::io::Read>(reader: R, file: &str) -> Result<Table, DataError> {
+        let records = Records::read(reader, file)?;
         let mut rows = Vec::new();
-        for rec in rdr.records() {
-            let rec = rec.map_err(io_err)?;
-            let line = rec
-                .position()
-                .map(|p| record_line(&text, p.byte() as usize, p.line() as usize))
-                .unwrap_or(0);
-            rows.push((line, rec.iter().map(str::to_string).collect()));
-        }
+        records.for_each(|line, rec| {
+            let cells = rec
+                .iter()
+                .map(|c| String::from_utf8_lossy(c).into_owned())
+                .collect();
+            rows.push((line, cells));
+            Ok(())
+        })?;
         Ok(Table {
             file: file.to_string(),
-            header,
+            header: records.header,
             rows,
         })
     }
@@ -83,24 +46,7 @@ impl Table {
     /// The finite number in row `row`, column `col`.
     pub fn number(&self, row: usize, col: usize) -> Result<f64, DataError> {
         let (line, cells) = &self.rows[row];
-        let cell = cells[col].as_str();
-        let bad = |message: String| DataError::BadCell {
-            file: self.file.clone(),
-            line: *line,
-            column: self.header[col].clone(),
-            message,
-            hint: None,
-        };
-        if cell.is_empty() {
-            return Err(bad("empty cell, expected a number".into()));
-        }
-        let v: f64 = cell
-            .parse()
-            .map_err(|_| bad(format!("'{cell}' is not a number")))?;
-        if !v.is_finite() {
-            return Err(bad(format!("'{cell}' is not a finite number")));
-        }
-        Ok(v)
+        parse_number(&self.file, *line, &self.header[col], cells[col].as_bytes())
     }
 
     pub fn text(&self, row: usize, col: usize) -> &str {
@@ -112,10 +58,170 @@ impl Table {
     }
 }
 
+/// A CSV file's bytes (line ends made `\n`) and its header, whose records are visited
+/// one at a time ([`Records::for_each`]) without storing them: the poses reader keeps
+/// only the numbers.
+pub(crate) struct Records {
+    pub file: String,
+    pub header: Vec<String>,
+    text: Vec<u8>,
+}
+
+impl Records {
+    /// Reads everything from `reader`.
+    pub fn read<R: std::io::Read>(mut reader: R, file: &str) -> Result<Records, DataError> {
+        let mut raw = Vec::new();
+        reader.read_to_end(&mut raw).map_err(|e| DataError::Io {
+            file: file.to_string(),
+            message: e.to_string(),
+        })?;
+        Records::from_bytes(raw, file)
+    }
+
+    /// The file at `path`, read in one allocation of its size.
+    pub fn from_path(path: &std::path::Path) -> Result<Records, DataError> {
+        let file = path.display().to_string();
+        let raw = std::fs::read(path).map_err(|e| DataError::Io {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
+        Records::from_bytes(raw, &file)
+    }
+
+    /// `raw`, its line ends made `\n` in place, and its header checked (not empty, no
+    /// duplicate names).
+    pub fn from_bytes(mut raw: Vec<u8>, file: &str) -> Result<Records, DataError> {
+        lf_line_ends_in_place(&mut raw);
+        let header: Vec<String> = {
+            let mut rdr = reader(&raw);
+            rdr.headers()
+                .map_err(|e| csv_error(file, e))?
+                .iter()
+                .map(str::to_string)
+                .collect()
+        };
+        if header.iter().all(|h| h.is_empty()) {
+            return Err(DataError::Invalid {
+                file: file.into(),
+                message: "the file is empty: expected a header row naming the columns".into(),
+            });
+        }
+        for (i, h) in header.iter().enumerate() {
+            if header[..i].contains(h) {
+                return Err(DataError::DuplicateColumn {
+                    file: file.into(),
+                    column: h.clone(),
+                });
+            }
+        }
+        Ok(Records {
+            file: file.to_string(),
+            header,
+            text: raw,
+        })
+    }
+
+    /// An upper bound on the number of records (the number of line ends plus one).
+    pub fn max_records(&self) -> usize {
+        self.text.iter().filter(|&&b| b == b'\n').count() + 1
+    }
+
+    /// Calls `f` with each record's file line and cells, in file order, reusing one
+    /// record buffer.
+    pub fn for_each(
+        &self,
+        mut f: impl FnMut(usize, &csv::ByteRecord) -> Result<(), DataError>,
+    ) -> Result<(), DataError> {
+        let mut rdr = reader(&self.text);
+        rdr.byte_headers().map_err(|e| csv_error(&self.file, e))?;
+        let mut rec = csv::ByteRecord::new();
+        while rdr
+            .read_byte_record(&mut rec)
+            .map_err(|e| csv_error(&self.file, e))?
+        {
+            let line = rec
+                .position()
+                .map(|p| record_line(&self.text, p.byte() as usize, p.line() as usize))
+                .unwrap_or(0);
+            f(line, &rec)?;
+        }
+        Ok(())
+    }
+}
+
+fn reader(text: &[u8]) -> csv::Reader<&[u8]> {
+    csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .flexible(false)
+        .from_reader(text)
+}
+
+fn csv_error(file: &str, e: csv::Error) -> DataError {
+    let line = e.position().map(|p| p.line() as usize);
+    DataError::Io {
+        file: match line {
+            Some(l) => format!("{file}:{l}"),
+            None => file.to_string(),
+        },
+        message: e.to_string(),
+    }
+}
+
+/// The finite number in `cell` of column `column` at `line` of `file`.
+pub(crate) fn parse_number(
+    file: &str,
+    line: usize,
+    column: &str,
+    cell: &[u8],
+) -> Result<f64, DataError> {
+    let bad = |message: String| DataError::BadCell {
+        file: file.to_string(),
+        line,
+        column: column.to_string(),
+        message,
+        hint: None,
+    };
+    let cell = String::from_utf8_lossy(cell);
+    if cell.is_empty() {
+        return Err(bad("empty cell, expected a number".into()));
+    }
+    let v: f64 = cell
+        .parse()
+        .map_err(|_| bad(format!("'{cell}' is not a number")))?;
+    if !v.is_finite() {
+        return Err(bad(format!("'{cell}' is not a finite number")));
+    }
+    Ok(v)
+}
+
+/// [`lf_line_ends`] without a copy: the result is never longer than the input.
+fn lf_line_ends_in_place(text: &mut Vec<u8>) {
+    if !text.contains(&b'\r') {
+        return;
+    }
+    let (mut r, mut w) = (0, 0);
+    while r < text.len() {
+        let b = text[r];
+        if b == b'\r' {
+            text[w] = b'\n';
+            if text.get(r + 1) == Some(&b'\n') {
+                r += 1;
+            }
+        } else {
+            text[w] = b;
+        }
+        w += 1;
+        r += 1;
+    }
+    text.truncate(w);
+}
+
 /// `text` with every `\r\n` and lone `\r` line end replaced by `\n`. The csv crate
 /// counts lines at `\n` only and, after a `\r\n` terminator, reports a record's line as
 /// the previous one (BurntSushi/rust-csv#395): files written on Windows (or by Python's
 /// `csv` module) would otherwise name the wrong line in every message.
+#[cfg(test)]
 fn lf_line_ends(text: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(text.len());
     let mut i = 0;
@@ -199,5 +305,14 @@ mod tests {
         let t = Table::read(&b"a,b\r\n1,2\r\n3,x\r\n"[..], "t.csv").unwrap();
         let e = t.number(1, 1).unwrap_err().to_string();
         assert!(e.contains("t.csv:3"), "{e}");
+    }
+
+    #[test]
+    fn line_ends_in_place_equal_the_copy() {
+        for text in ["", "a\r", "\r\r\n\n", "a,b\r\n1,2\r3\n", "x\r\n\r\ny"] {
+            let mut v = text.as_bytes().to_vec();
+            lf_line_ends_in_place(&mut v);
+            assert_eq!(v, lf_line_ends(text.as_bytes()), "{text:?}");
+        }
     }
 }
