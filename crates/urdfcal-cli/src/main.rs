@@ -5,6 +5,7 @@
 
 mod cmd;
 mod common;
+mod input;
 mod table;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};

@@ -1,13 +1,12 @@
 //! `urdfcal axes`: fit the joint axes of a sweeps file (the screw-axis method); with a
 //! URDF, also the joint origins' rpy they imply.
 
-use crate::common::{choices, note_ignored, CliError, CliResult, RobotArgs};
+use crate::common::{choices, CliResult, RobotArgs};
+use crate::input::{read_sweeps, warn_skipped, AxisArgs, InputArgs};
 use crate::table::Table;
 use serde_json::json;
 use std::path::PathBuf;
-use urdfcal::axis::measure_axes;
-use urdfcal::axis::{fit_axis, AxisFitOptions, PlaneMethod};
-use urdfcal::data::SweepSet;
+use urdfcal::axis::{fit_each_sweep, measure_axes, AxisFitOptions, PlaneMethod};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -20,42 +19,37 @@ pub struct Args {
     /// Plane fit.
     #[arg(long, default_value = "tls", value_parser = choices(&PlaneMethod::ALL, PlaneMethod::as_str, PlaneMethod::description))]
     plane_fit: PlaneMethod,
+    #[command(flatten)]
+    axis: AxisArgs,
+    #[command(flatten)]
+    input: InputArgs,
     /// Print JSON instead of tables.
     #[arg(long)]
     json: bool,
 }
 
 pub fn run(a: Args) -> CliResult {
-    let opts = AxisFitOptions {
+    let mut opts = AxisFitOptions {
         plane_method: a.plane_fit,
         ..AxisFitOptions::default()
     };
+    a.axis.apply(&mut opts)?;
     let with_urdf = a.robot.urdf.is_some() || a.robot.base.is_some() || a.robot.tip.is_some();
     let robot = if with_urdf {
         Some(a.robot.load()?)
     } else {
         None
     };
-    let names: Option<Vec<&str>> = robot.as_ref().map(|r| r.chain.joint_names());
-    let set = SweepSet::from_path(&a.sweeps, names.as_deref())?;
-    note_ignored(&set.file, &set.ignored_columns);
-    let mut rows = Vec::new();
-    for s in &set.sweeps {
-        let fit = fit_axis(&s.points, Some(&s.angles), &opts).map_err(|e| {
-            CliError::input(format!(
-                "{}: the sweep of '{}'{} (lines {}..{}): {e}",
-                set.file,
-                s.joint,
-                s.target
-                    .as_ref()
-                    .map(|t| format!(" (target '{t}')"))
-                    .unwrap_or_default(),
-                s.lines[0],
-                s.lines[s.lines.len() - 1]
-            ))
-        })?;
-        rows.push((s, fit));
-    }
+    let chain = robot.as_ref().map(|r| &r.chain);
+    let read = a.input.options(chain)?;
+    let set = read_sweeps(&a.sweeps, chain, &read)?;
+    // Unusable groups are skipped (a warning each), the others fitted.
+    let (fitted, skipped) = fit_each_sweep(&set, &opts)?;
+    warn_skipped(&skipped, &set.file);
+    let rows: Vec<_> = fitted
+        .into_iter()
+        .map(|(k, fit)| (&set.sweeps[k], fit))
+        .collect();
     let rpy = match &robot {
         None => None,
         Some(r) => {
@@ -141,9 +135,13 @@ pub fn run(a: Args) -> CliResult {
     for (s, f) in &rows {
         for w in &f.warnings {
             eprintln!(
-                "warning: {} ({}): {w}",
+                "warning: {}: the sweep of '{}'{}: {w}",
+                set.file,
                 s.joint,
-                s.target.as_deref().unwrap_or("-")
+                s.target
+                    .as_deref()
+                    .map(|t| format!(" (target '{t}')"))
+                    .unwrap_or_default()
             );
         }
     }

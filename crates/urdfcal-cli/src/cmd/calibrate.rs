@@ -1,9 +1,8 @@
 //! `urdfcal calibrate`: identify the robot's geometry from measurements and write the
 //! corrected URDF and a JSON report.
 
-use crate::common::{
-    choices, note_ignored, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs,
-};
+use crate::common::{choices, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
+use crate::input::{read_poses, read_sweeps, warn_skipped, AxisArgs, InputArgs};
 use crate::table::Table;
 use std::path::PathBuf;
 use urdfcal::axis::PlaneMethod;
@@ -11,7 +10,6 @@ use urdfcal::calibrate::report::CalibrationReport;
 use urdfcal::calibrate::{
     calibrate, CalibrateOptions, Calibration, EkfPreset, KfConfig, KfPreset, Method,
 };
-use urdfcal::data::{PoseSet, SweepSet};
 use urdfcal::estimate::lm::Loss;
 use urdfcal::model::patch::origin_edits;
 use urdfcal::model::Chain;
@@ -135,7 +133,8 @@ pub struct Args {
     robot: RobotArgs,
     #[command(flatten)]
     tool: ToolArgs,
-    /// Poses CSV (joint columns in radians, x,y,z in metres).
+    /// Poses CSV (joint columns in radians, x,y,z in metres; other names and units
+    /// with --columns, --joint-map, --couple, --angles, --units).
     #[arg(long, value_name = "P.csv")]
     poses: Option<PathBuf>,
     /// Sweeps CSV of the axis method.
@@ -146,6 +145,10 @@ pub struct Args {
     method: Option<Method>,
     #[command(flatten)]
     est: EstimateArgs,
+    #[command(flatten)]
+    input: InputArgs,
+    #[command(flatten)]
+    axis: AxisArgs,
     /// Held-out poses to report the accuracy on.
     #[arg(long, value_name = "V.csv")]
     validate: Option<PathBuf>,
@@ -181,16 +184,14 @@ pub fn run(a: Args) -> CliResult {
         None if a.sweeps.is_some() => Method::AxisKf,
         None => Method::Kf,
     };
-    let opts = a.est.options(method)?;
-    let names = chain.joint_names();
+    let mut opts = a.est.options(method)?;
+    a.axis.apply(&mut opts.axis)?;
+    let read = a.input.options(Some(chain))?;
     let poses = a
         .poses
         .as_ref()
-        .map(|p| PoseSet::from_path(p, &names))
+        .map(|p| read_poses(p, chain, &read))
         .transpose()?;
-    if let Some(p) = &poses {
-        note_ignored(p.file(), p.ignored_columns());
-    }
     if method.needs_poses() && poses.is_none() {
         return Err(CliError::with_hint(
             format!("method '{}' needs measured poses", method.as_str()),
@@ -206,15 +207,12 @@ pub fn run(a: Args) -> CliResult {
     let sweeps = a
         .sweeps
         .as_ref()
-        .map(|p| SweepSet::from_path(p, Some(&names)))
+        .map(|p| read_sweeps(p, Some(chain), &read))
         .transpose()?;
-    if let Some(s) = &sweeps {
-        note_ignored(&s.file, &s.ignored_columns);
-    }
     let validate = a
         .validate
         .as_ref()
-        .map(|p| PoseSet::from_path(p, &names))
+        .map(|p| read_poses(p, chain, &read))
         .transpose()?;
     let nominal = chain.nominal_params(a.tool.point());
     let cal = calibrate(chain, &nominal, poses.as_ref(), sweeps.as_ref(), &opts)?;
@@ -251,14 +249,20 @@ pub fn run(a: Args) -> CliResult {
         });
     }
     write_all(&outputs)?;
-    // Questionable axis fits (e.g. regression planes that are nearly vertical) are
-    // reported on stderr, as `urdfcal axes` does, whatever the output format.
+    // Skipped sweep groups and questionable axis fits (e.g. regression planes that are
+    // nearly vertical) are reported on stderr, as `urdfcal axes` does, whatever the
+    // output format.
+    let sweeps_file = sweeps.as_ref().map_or("", |s| s.file.as_str());
+    warn_skipped(&cal.skipped_sweeps, sweeps_file);
     for s in &cal.sweeps {
         for w in &s.fit.warnings {
             eprintln!(
-                "warning: {} ({}): {w}",
+                "warning: {sweeps_file}: the sweep of '{}'{}: {w}",
                 s.joint,
-                s.target.as_deref().unwrap_or("-")
+                s.target
+                    .as_deref()
+                    .map(|t| format!(" (target '{t}')"))
+                    .unwrap_or_default()
             );
         }
     }

@@ -1,11 +1,11 @@
 //! `urdfcal compare`: every method on the same data, a table like the paper's Table 6.
 
-use crate::common::{note_ignored, CliError, CliResult, RobotArgs, ToolArgs};
+use crate::common::{CliError, CliResult, RobotArgs, ToolArgs};
+use crate::input::{read_poses, read_sweeps, warn_skipped, AxisArgs, InputArgs};
 use crate::table::Table;
 use serde_json::json;
 use std::path::PathBuf;
 use urdfcal::calibrate::compare::{all_methods, compare, CompareData};
-use urdfcal::data::{PoseSet, SweepSet};
 use urdfcal::report::{noise_floor_mean, ErrorStats};
 
 #[derive(clap::Args)]
@@ -26,6 +26,10 @@ pub struct Args {
     /// Measurement σ per axis in millimetres, when the poses file has no sigma column.
     #[arg(long, default_value_t = 1.0)]
     sigma_mm: f64,
+    #[command(flatten)]
+    input: InputArgs,
+    #[command(flatten)]
+    axis: AxisArgs,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -34,14 +38,13 @@ pub struct Args {
 pub fn run(a: Args) -> CliResult {
     let r = a.robot.load()?;
     let chain = &r.chain;
-    let names = chain.joint_names();
-    let poses = PoseSet::from_path(&a.poses, &names)?;
-    note_ignored(poses.file(), poses.ignored_columns());
-    let validate = PoseSet::from_path(&a.validate, &names)?;
+    let read = a.input.options(Some(chain))?;
+    let poses = read_poses(&a.poses, chain, &read)?;
+    let validate = read_poses(&a.validate, chain, &read)?;
     let sweeps = a
         .sweeps
         .as_ref()
-        .map(|p| SweepSet::from_path(p, Some(&names)))
+        .map(|p| read_sweeps(p, Some(chain), &read))
         .transpose()?;
     if !(a.sigma_mm.is_finite() && a.sigma_mm > 0.0) {
         return Err(CliError::input(format!(
@@ -51,6 +54,10 @@ pub fn run(a: Args) -> CliResult {
     }
     let sigma = a.sigma_mm * 1e-3;
     let nominal = chain.nominal_params(a.tool.point());
+    let mut methods = all_methods(sigma);
+    for m in &mut methods {
+        a.axis.apply(&mut m.opts.axis)?;
+    }
     let c = compare(
         chain,
         &nominal,
@@ -61,8 +68,19 @@ pub fn run(a: Args) -> CliResult {
             truth: None,
             sigma_m: sigma,
         },
-        &all_methods(sigma),
+        &methods,
     );
+    // The sweep groups skipped by the axis fit (the same for every method that fits
+    // them): once.
+    if let (Some(s), Some(cal)) = (
+        &sweeps,
+        c.methods
+            .iter()
+            .filter_map(|m| m.result.as_ref().ok())
+            .find(|(cal, _)| !cal.skipped_sweeps.is_empty()),
+    ) {
+        warn_skipped(&cal.0.skipped_sweeps, &s.file);
+    }
     let mut rows: Vec<(String, Result<ErrorStats, String>, Option<ErrorStats>)> = vec![(
         "nominal model".into(),
         Ok(c.before.vs_measured),

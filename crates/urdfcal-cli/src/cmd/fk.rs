@@ -1,11 +1,9 @@
 //! `urdfcal fk`: forward kinematics of joint vectors from a CSV file.
 
-use crate::common::{
-    note_ignored, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs,
-};
+use crate::common::{write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
+use crate::input::{read_joints, InputArgs};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::PathBuf;
-use urdfcal::data::PoseSet;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -16,6 +14,8 @@ pub struct Args {
     /// CSV with a header naming the chain's joints (radians; any column order).
     #[arg(long, value_name = "Q.csv")]
     joints: PathBuf,
+    #[command(flatten)]
+    input: InputArgs,
     /// Output CSV (default: standard output): x,y,z (metres, tool point in the base
     /// frame), qx,qy,qz,qw (tip frame orientation, w >= 0).
     #[arg(long, value_name = "FILE")]
@@ -29,12 +29,8 @@ pub fn run(a: Args) -> CliResult {
         .output("--out", a.out.as_deref())
         .check()?;
     let r = a.robot.load()?;
-    let names = r.chain.joint_names();
-    let file = a.joints.display().to_string();
-    let f = std::fs::File::open(&a.joints)
-        .map_err(|e| CliError::input(format!("{file}: cannot open: {e}")))?;
-    let set = PoseSet::read_joints(std::io::BufReader::new(f), &file, &names)?;
-    note_ignored(&file, set.ignored_columns());
+    let read = a.input.options(Some(&r.chain))?;
+    let set = read_joints(&a.joints, &r.chain, &read)?;
     let kin = r
         .chain
         .kinematics(r.chain.nominal_params(a.tool.point()).as_slice());

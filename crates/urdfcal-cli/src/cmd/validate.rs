@@ -1,13 +1,11 @@
 //! `urdfcal validate`: position errors of a (calibrated) model on measured poses.
 
-use crate::common::{
-    note_ignored, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs,
-};
+use crate::common::{write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
+use crate::input::{read_poses, InputArgs};
 use crate::table::Table;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 use urdfcal::calibrate::report::CalibrationReport;
-use urdfcal::data::PoseSet;
 use urdfcal::report::{ErrorStats, PoseErrors};
 
 #[derive(clap::Args)]
@@ -22,6 +20,8 @@ pub struct Args {
     /// Poses CSV (joint columns, x,y,z in metres; x_true,y_true,z_true if known).
     #[arg(long, value_name = "P.csv")]
     poses: PathBuf,
+    #[command(flatten)]
+    input: InputArgs,
     /// Per-pose errors CSV (metres).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
@@ -80,9 +80,8 @@ pub fn run(a: Args) -> CliResult {
         }
         params = report.frames_on(chain);
     }
-    let names = chain.joint_names();
-    let poses = PoseSet::from_path(&a.poses, &names)?;
-    note_ignored(poses.file(), poses.ignored_columns());
+    let read = a.input.options(Some(chain))?;
+    let poses = read_poses(&a.poses, chain, &read)?;
     let kin = chain.kinematics(params.as_slice());
     let errs = PoseErrors::of(&kin, &poses);
     let sum = errs.summary();

@@ -140,7 +140,9 @@ impl FromStr for Coupling {
             let n = name.trim().to_string();
             name.clear();
             if n.is_empty() {
-                return Err(bad("a term is empty: expected COLUMN+COLUMN or COLUMN-COLUMN"));
+                return Err(bad(
+                    "a term is empty: expected COLUMN+COLUMN or COLUMN-COLUMN",
+                ));
             }
             terms.push((sign, n));
             Ok(())
@@ -327,10 +329,7 @@ impl ReadOptions {
                 file: file.to_string(),
                 option,
                 entry,
-                message: format!(
-                    "the chain has no joint '{joint}'{}",
-                    did_you_mean(&near)
-                ),
+                message: format!("the chain has no joint '{joint}'{}", did_you_mean(&near)),
             }
         };
         for (k, v) in &self.joint_map {
@@ -375,18 +374,15 @@ impl ReadOptions {
         entry: &str,
         column: &str,
     ) -> Result<usize, DataError> {
-        header
-            .iter()
-            .position(|h| h == column)
-            .ok_or_else(|| {
-                let near = crate::names::suggest(column, header.iter().map(String::as_str));
-                DataError::Mapping {
-                    file: file.to_string(),
-                    option,
-                    entry: entry.to_string(),
-                    message: format!("the file has no column '{column}'{}", did_you_mean(&near)),
-                }
-            })
+        header.iter().position(|h| h == column).ok_or_else(|| {
+            let near = crate::names::suggest(column, header.iter().map(String::as_str));
+            DataError::Mapping {
+                file: file.to_string(),
+                option,
+                entry: entry.to_string(),
+                message: format!("the file has no column '{column}'{}", did_you_mean(&near)),
+            }
+        })
     }
 
     /// The mapping entry that names the file column of urdfcal column `name`, when

@@ -27,7 +27,9 @@ mod poses;
 mod sweeps;
 mod table;
 
-pub use limits::{check_joint_values, JointRangeReport, LimitExcess, DEGREES_LIMIT_RAD, LIMIT_TOLERANCE_RAD};
+pub use limits::{
+    check_joint_values, JointRangeReport, LimitExcess, DEGREES_LIMIT_RAD, LIMIT_TOLERANCE_RAD,
+};
 pub use mapping::{AngleUnit, Coupling, LengthUnit, MappingError, ReadOptions};
 pub use poses::{write_poses, PoseSet};
 pub use sweeps::{write_sweeps, Sweep, SweepSet};

@@ -252,12 +252,7 @@ impl PoseSet {
             let cols: Vec<usize> = POSITION
                 .iter()
                 .map(|c| {
-                    required_column(
-                        &t,
-                        opts,
-                        c,
-                        "x,y,z are the measured tool point in metres",
-                    )
+                    required_column(&t, opts, c, "x,y,z are the measured tool point in metres")
                 })
                 .collect::<Result<_, _>>()?;
             used.extend(&cols);

@@ -149,13 +149,12 @@ impl SweepSet {
     ) -> Result<SweepSet, DataError> {
         let file = t.file.clone();
         let file = file.as_str();
-        let joint_col = optional_column(&t, opts, "joint")?.ok_or_else(|| {
-            DataError::MissingColumn {
+        let joint_col =
+            optional_column(&t, opts, "joint")?.ok_or_else(|| DataError::MissingColumn {
                 file: file.into(),
                 column: "joint".into(),
                 hint: Some("it names the joint that moves".into()),
-            }
-        })?;
+            })?;
         let target_col = optional_column(&t, opts, "target")?;
         let xyz: Vec<usize> = ["x", "y", "z"]
             .iter()
