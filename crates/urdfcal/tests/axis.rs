@@ -9,3 +9,5 @@ mod axis_combine;
 mod axis_fit;
 #[path = "axis/axis_monte_carlo.rs"]
 mod axis_monte_carlo;
+#[path = "axis/axis_unwrap.rs"]
+mod axis_unwrap;
