@@ -385,7 +385,7 @@ fn joint_columns(
                         Some((option, entry)) => {
                             ReadOptions::find(&t.file, &t.header, option, &entry, c)?
                         }
-                        None => missing_joint(t, joint_names, j)?,
+                        None => missing_joint(t, joint_names, j, opts)?,
                     };
                     vec![(1.0, i)]
                 }
@@ -399,20 +399,73 @@ fn joint_columns(
 }
 
 /// The column of joint `j` (read under its own name), or the missing-column error with
-/// the closest header names and how to map them.
-fn missing_joint(t: &Records, joint_names: &[&str], j: &str) -> Result<usize, DataError> {
+/// a joint map to try: the chain's joints that the file lacks paired, in order, with the
+/// file's columns that are neither joints nor measured columns (`joint_1=j1,...`), or
+/// else the closest header names.
+fn missing_joint(
+    t: &Records,
+    joint_names: &[&str],
+    j: &str,
+    opts: &ReadOptions,
+) -> Result<usize, DataError> {
     if let Some(i) = t.header.iter().position(|h| h == j) {
         return Ok(i);
     }
-    let near = crate::names::suggest(j, t.header.iter().map(String::as_str));
+    let missing: Vec<&str> = joint_names
+        .iter()
+        .copied()
+        .filter(|n| opts.joint_entry(n).is_none() && !t.header.iter().any(|h| h == n))
+        .collect();
+    let mapped: Vec<&str> = opts
+        .columns
+        .iter()
+        .map(|(_, v)| v.as_str())
+        .chain(opts.joint_map.iter().map(|(_, v)| v.as_str()))
+        .chain(
+            opts.couplings
+                .iter()
+                .flat_map(|c| c.terms.iter().map(|(_, t)| t.as_str())),
+        )
+        .collect();
+    let spare: Vec<&str> = t
+        .header
+        .iter()
+        .map(String::as_str)
+        .filter(|h| {
+            !joint_names.contains(h)
+                && !super::mapping::MAPPABLE_COLUMNS.contains(h)
+                && !mapped.contains(h)
+        })
+        .collect();
     let mut hint = format!(
         "the header must name every joint of the chain: {}",
         joint_names.join(", ")
     );
-    if let Some(n) = near.first() {
+    if !spare.is_empty() {
+        let pairs: Vec<String> = missing
+            .iter()
+            .zip(&spare)
+            .map(|(m, s)| format!("{m}={s}"))
+            .collect();
         hint.push_str(&format!(
-            "; if the file's '{n}' is joint '{j}', map it (joint map {j}={n}, --joint-map on the command line)"
+            "; if the file's columns {} are the joints, map them (joint map, --joint-map \
+             on the command line), e.g. {}",
+            spare
+                .iter()
+                .take(10)
+                .map(|s| format!("'{s}'"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            pairs.join(",")
         ));
+    } else {
+        let near = crate::names::suggest(j, t.header.iter().map(String::as_str));
+        if let Some(n) = near.first() {
+            hint.push_str(&format!(
+                "; if the file's '{n}' is joint '{j}', map it (joint map {j}={n}, --joint-map \
+                 on the command line)"
+            ));
+        }
     }
     Err(DataError::MissingColumn {
         file: t.file.clone(),

@@ -44,10 +44,18 @@ fn a_wrist_sweep_at_minus_360_minus_72_216_360_deg_is_read_as_recorded() {
     let opts = AxisFitOptions::default();
     assert!(old < opts.min_sweep);
     let fit = fit_axis(&pts, Some(&angles), &opts).unwrap();
-    assert!(angle(&fit.direction, &c.d) < 1e-9, "{}", angle(&fit.direction, &c.d));
+    assert!(
+        angle(&fit.direction, &c.d) < 1e-9,
+        "{}",
+        angle(&fit.direction, &c.d)
+    );
     assert!((fit.point_on_axis - c.c).norm() < 1e-9);
     assert!((fit.radius - c.r).abs() < 1e-9);
-    assert!((fit.sweep - 720f64.to_radians()).abs() < 1e-9, "{}", fit.sweep);
+    assert!(
+        (fit.sweep - 720f64.to_radians()).abs() < 1e-9,
+        "{}",
+        fit.sweep
+    );
     assert!(fit.warnings.is_empty(), "{:?}", fit.warnings);
     // The same points recorded in decreasing order give the same axis.
     let rev_a: Vec<f64> = angles.iter().rev().copied().collect();
@@ -66,17 +74,33 @@ fn sweeps_through_180_and_beyond_360_deg_are_recovered() {
     let c = circle();
     let opts = AxisFitOptions::default();
     for (name, a) in [
-        ("180 in 4 steps of 45", deg(&[0.0, 45.0, 90.0, 135.0, 180.0])),
-        ("180 in 2 steps of 90 plus one", deg(&[-90.0, 0.0, 90.0, 91.0])),
-        ("200 in steps of 100 and 200", deg(&[0.0, 100.0, 300.0, 310.0])),
-        ("400 in steps of 40", (0..=10).map(|k| f64::from(40 * k).to_radians()).collect()),
+        (
+            "180 in 4 steps of 45",
+            deg(&[0.0, 45.0, 90.0, 135.0, 180.0]),
+        ),
+        (
+            "180 in 2 steps of 90 plus one",
+            deg(&[-90.0, 0.0, 90.0, 91.0]),
+        ),
+        (
+            "200 in steps of 100 and 200",
+            deg(&[0.0, 100.0, 300.0, 310.0]),
+        ),
+        (
+            "400 in steps of 40",
+            (0..=10).map(|k| f64::from(40 * k).to_radians()).collect(),
+        ),
         ("370 in steps of 185", deg(&[-185.0, 0.0, 185.0, 190.0])),
     ] {
         let fit = fit_axis(&c.points(&a), Some(&a), &opts).unwrap();
         let want = a[a.len() - 1] - a[0];
         assert!(angle(&fit.direction, &c.d) < 1e-9, "{name}");
         assert!((fit.point_on_axis - c.c).norm() < 1e-9, "{name}");
-        assert!((fit.sweep - want).abs() < 1e-9, "{name}: {} vs {want}", fit.sweep);
+        assert!(
+            (fit.sweep - want).abs() < 1e-9,
+            "{name}: {} vs {want}",
+            fit.sweep
+        );
         assert!(fit.warnings.is_empty(), "{name}: {:?}", fit.warnings);
     }
 }
@@ -128,8 +152,16 @@ fn an_unusable_group_is_skipped_with_its_reason_and_the_rest_used() {
         "{}",
         msgs[0]
     );
-    assert!(msgs[1].contains("lines 14..17") && msgs[1].contains("deg"), "{}", msgs[1]);
-    assert!(msgs[2].contains("joint 'a' moved") && msgs[2].contains("(line 21)"), "{}", msgs[2]);
+    assert!(
+        msgs[1].contains("lines 14..17") && msgs[1].contains("deg"),
+        "{}",
+        msgs[1]
+    );
+    assert!(
+        msgs[2].contains("joint 'a' moved") && msgs[2].contains("(line 21)"),
+        "{}",
+        msgs[2]
+    );
     // With the noise stated, the 3-point group is fitted too.
     let known = AxisFitOptions {
         sigma: Some(1e-5),
