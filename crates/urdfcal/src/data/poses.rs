@@ -317,12 +317,11 @@ impl PoseSet {
             }
             if let (Some(c), Some(s)) = (sigma_col, set.sigma.as_mut()) {
                 let v = number(line, rec, c)? * metres;
-                let column = header[c].clone();
                 if v <= 0.0 {
                     return Err(DataError::BadCell {
                         file: file.into(),
                         line,
-                        column,
+                        column: header[c].clone(),
                         message: format!("sigma must be positive (metres), got {v}"),
                         hint: None,
                     });
@@ -331,7 +330,7 @@ impl PoseSet {
                     return Err(DataError::BadCell {
                         file: file.into(),
                         line,
-                        column,
+                        column: header[c].clone(),
                         message: format!("sigma = {v} m is implausibly large: sigma is in metres"),
                         hint: Some("1 mm is 0.001".into()),
                     });

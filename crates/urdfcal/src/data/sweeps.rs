@@ -3,7 +3,7 @@
 
 use super::mapping::{JointSource, ReadOptions};
 use super::poses::optional_column;
-use super::table::{check_metres, parse_number, Records};
+use super::table::{cell, check_metres, parse_number, Records};
 use super::{DataError, MOVING_TOLERANCE};
 use nalgebra::Point3;
 use std::io::Write;
@@ -247,8 +247,8 @@ impl SweepSet {
         let metres = opts.lengths.to_m();
         let mut sweeps: Vec<Sweep> = Vec::new();
         t.for_each(|line, rec| {
-            let cell = String::from_utf8_lossy(&rec[joint_col]);
-            let joint = opts.joint_named(&cell, &names).to_string();
+            let named = String::from_utf8_lossy(cell(rec, joint_col));
+            let joint = opts.joint_named(&named, &names).to_string();
             let Some(jidx) = names.iter().position(|n| *n == joint) else {
                 let near = crate::names::suggest(&joint, name_refs.iter().copied());
                 return Err(DataError::BadCell {
@@ -263,7 +263,7 @@ impl SweepSet {
                     hint: None,
                 });
             };
-            let target = target_col.map(|c| String::from_utf8_lossy(&rec[c]).into_owned());
+            let target = target_col.map(|c| String::from_utf8_lossy(cell(rec, c)).into_owned());
             let mut p = Point3::origin();
             for k in 0..3 {
                 let c = xyz[k];

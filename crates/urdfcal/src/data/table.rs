@@ -17,9 +17,8 @@ impl Table {
         let records = Records::read(reader, file)?;
         let mut rows = Vec::new();
         records.for_each(|line, rec| {
-            let cells = rec
-                .iter()
-                .map(|c| String::from_utf8_lossy(c).into_owned())
+            let cells = (0..rec.len())
+                .map(|i| String::from_utf8_lossy(cell(rec, i)).into_owned())
                 .collect();
             rows.push((line, cells));
             Ok(())
@@ -93,7 +92,7 @@ impl Records {
     pub fn from_bytes(mut raw: Vec<u8>, file: &str) -> Result<Records, DataError> {
         lf_line_ends_in_place(&mut raw);
         let header: Vec<String> = {
-            let mut rdr = reader(&raw);
+            let mut rdr = reader(&raw, csv::Trim::All);
             rdr.headers()
                 .map_err(|e| csv_error(file, e))?
                 .iter()
@@ -132,7 +131,9 @@ impl Records {
         &self,
         mut f: impl FnMut(usize, &csv::ByteRecord) -> Result<(), DataError>,
     ) -> Result<(), DataError> {
-        let mut rdr = reader(&self.text);
+        // Cells are trimmed where they are read ([`cell`]): the csv crate's own trimming
+        // allocates a new record for every row.
+        let mut rdr = reader(&self.text, csv::Trim::None);
         rdr.byte_headers().map_err(|e| csv_error(&self.file, e))?;
         let mut rec = csv::ByteRecord::new();
         while rdr
@@ -149,9 +150,9 @@ impl Records {
     }
 }
 
-fn reader(text: &[u8]) -> csv::Reader<&[u8]> {
+fn reader(text: &[u8], trim: csv::Trim) -> csv::Reader<&[u8]> {
     csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
+        .trim(trim)
         .comment(Some(b'#'))
         .flexible(false)
         .from_reader(text)
@@ -168,6 +169,11 @@ fn csv_error(file: &str, e: csv::Error) -> DataError {
     }
 }
 
+/// Cell `i` of `rec`, without surrounding blanks.
+pub(crate) fn cell(rec: &csv::ByteRecord, i: usize) -> &[u8] {
+    rec[i].trim_ascii()
+}
+
 /// The finite number in `cell` of column `column` at `line` of `file`.
 pub(crate) fn parse_number(
     file: &str,
@@ -182,7 +188,7 @@ pub(crate) fn parse_number(
         message,
         hint: None,
     };
-    let cell = String::from_utf8_lossy(cell);
+    let cell = String::from_utf8_lossy(cell.trim_ascii());
     if cell.is_empty() {
         return Err(bad("empty cell, expected a number".into()));
     }
