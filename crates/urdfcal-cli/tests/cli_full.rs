@@ -22,6 +22,8 @@ mod base;
 mod common;
 #[path = "cli_full/compare.rs"]
 mod compare;
+#[path = "cli_full/inputs.rs"]
+mod inputs;
 #[path = "cli_full/lm.rs"]
 mod lm;
 #[path = "cli_full/robust.rs"]

@@ -112,11 +112,16 @@ fn a_sweep_in_which_another_joint_moves() {
             &sim.s("s.csv"),
         ],
     )
-    .code(2)
-    .stderr(contains("s.csv:12: column 'left_e1'"))
+    // The group is skipped with a warning naming it and why; the others are used.
+    .success()
+    .stderr(contains("warning: "))
     .stderr(contains(
-        "during the sweep of 'left_s0': only the swept joint may move",
-    ));
+        "the sweep of 'left_s0' (lines 2..61, 60 points) is skipped",
+    ))
+    .stderr(contains(
+        "joint 'left_e1' moved from 0 (line 2) to 0.01 (line 12): only the swept joint may move",
+    ))
+    .stderr(contains("the other sweeps are used"));
 }
 
 #[test]
@@ -141,14 +146,17 @@ fn a_sweep_with_collinear_points() {
             &sim.s("s.csv"),
         ],
     )
-    .code(2)
-    .stderr(contains("the sweep of joint 'left_w1'").and(contains("collinear")));
+    .success()
+    .stderr(contains("the sweep of 'left_w1' (lines").and(contains("collinear")));
     urdfcal()
         .args(["axes", "--sweeps"])
         .arg(sim.path("s.csv"))
         .assert()
-        .code(2)
-        .stderr(contains("'left_w1'").and(contains("collinear")));
+        .success()
+        .stderr(
+            contains("the sweep of 'left_w1' (lines")
+                .and(contains("is skipped: the 60 points are collinear")),
+        );
 }
 
 #[test]
