@@ -17,13 +17,15 @@ fn regression_planes_warn_for_vertical_planes() {
         "left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2",
     ] {
         assert!(
-            err.lines().any(|l| l.starts_with(&format!("warning: {j} "))
-                && l.contains("the plane is nearly vertical (|n_z| = ")
+            err.lines().any(|l| l.starts_with("warning: ")
+                && l.contains(&format!("sweeps.csv: the sweep of '{j}': "))
+                && l.contains("the sweep's plane is nearly vertical (its normal, the axis, is ")
+                && l.contains(" deg from horizontal")
                 && !l.contains("RegressionNearlyVertical")),
             "{j}: {err}"
         );
     }
-    assert!(!err.contains("warning: left_s0"), "{err}");
+    assert!(!err.contains("the sweep of 'left_s0'"), "{err}");
     // Total least squares (the default): no such warning.
     let a = urdfcal()
         .args(["axes", "--sweeps"])
