@@ -66,6 +66,6 @@ pub use plane::{
     REGRESSION_SINGULAR_CONDITION,
 };
 pub use sweeps::{
-    fit_each_sweep, fit_sweeps, measure_axes, orient_joints, JointAxis, JointMeasurement,
-    SkippedSweep, SweepAxes, SweepError, SweepFit,
+    fit_each_sweep, fit_sweeps, measure_axes, orient_joints, EachSweep, JointAxis,
+    JointMeasurement, SkippedSweep, SweepAxes, SweepError, SweepFit,
 };

@@ -136,6 +136,10 @@ pub enum SweepError {
     Orient(#[from] OrientError),
 }
 
+/// What [`fit_each_sweep`] returns: each usable sweep's index in
+/// [`SweepSet::sweeps`] with its fit, and the skipped groups.
+pub type EachSweep = (Vec<(usize, AxisFit)>, Vec<SkippedSweep>);
+
 fn list_skipped(skipped: &[SkippedSweep]) -> String {
     let shown: Vec<String> = skipped.iter().take(10).map(|s| s.to_string()).collect();
     let more = skipped.len().saturating_sub(10);
@@ -152,10 +156,7 @@ fn list_skipped(skipped: &[SkippedSweep]) -> String {
 /// points to estimate the noise, too short an arc, collinear points, ...) is skipped
 /// with the reason and the rest is fitted. Returns the fits with the index of their
 /// sweep, and the skipped groups. Errors: an invalid option; no usable group at all.
-pub fn fit_each_sweep(
-    sweeps: &SweepSet,
-    opts: &AxisFitOptions,
-) -> Result<(Vec<(usize, AxisFit)>, Vec<SkippedSweep>), SweepError> {
+pub fn fit_each_sweep(sweeps: &SweepSet, opts: &AxisFitOptions) -> Result<EachSweep, SweepError> {
     let mut fits = Vec::with_capacity(sweeps.sweeps.len());
     let mut skipped = Vec::new();
     for (k, s) in sweeps.sweeps.iter().enumerate() {

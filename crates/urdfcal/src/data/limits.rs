@@ -6,9 +6,10 @@
 //!   with `tol` = [`LIMIT_TOLERANCE_RAD`] (0.01 rad) for revolute joints and
 //!   [`LIMIT_TOLERANCE_M`] (1 mm) for prismatic ones; continuous joints and joints
 //!   without `<limit>` are not checked;
-//! * a value of a revolute, non-continuous joint with `|q| > max(2π, |lower|, |upper|)
-//!   + tol` ([`DEGREES_LIMIT_RAD`] = 2π) is an error: no such joint turns that far, and
-//!   a file in degrees read as radians looks exactly like that.
+//! * a value of a revolute, non-continuous joint with
+//!   `|q| > max(2π, |lower|, |upper|) + tol` ([`DEGREES_LIMIT_RAD`] = 2π) is an error:
+//!   no such joint turns that far, and a file in degrees read as radians looks exactly
+//!   like that.
 
 use super::{DataError, PoseSet, SweepSet};
 use crate::model::{Chain, Motion};

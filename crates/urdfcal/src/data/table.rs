@@ -30,18 +30,6 @@ impl Table {
         })
     }
 
-    pub fn column(&self, name: &str) -> Option<usize> {
-        self.header.iter().position(|h| h == name)
-    }
-
-    pub fn require(&self, name: &str, hint: Option<String>) -> Result<usize, DataError> {
-        self.column(name).ok_or_else(|| DataError::MissingColumn {
-            file: self.file.clone(),
-            column: name.to_string(),
-            hint,
-        })
-    }
-
     /// The finite number in row `row`, column `col`.
     pub fn number(&self, row: usize, col: usize) -> Result<f64, DataError> {
         let (line, cells) = &self.rows[row];
