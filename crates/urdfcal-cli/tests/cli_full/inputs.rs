@@ -402,6 +402,10 @@ fn sweep_groups_that_cannot_be_used_are_skipped_and_the_rest_used() {
     );
     assert_eq!(strings(&rep["unswept"]), vec!["left_w2".to_string()]);
     assert_eq!(rep["sweeps"].as_array().unwrap().len(), 6);
+    let skipped = rep["skipped_sweeps"].as_array().unwrap();
+    assert_eq!(skipped.len(), 1);
+    assert_eq!(skipped[0]["joint"], "left_w2");
+    assert_eq!(skipped[0]["n_points"], 3);
     let bad = urdfcal()
         .args(["axes", "--sweeps"])
         .arg(sim.path("cut.csv"))

@@ -36,7 +36,7 @@ pub struct JointMeasurement {
 }
 
 /// A sweep group that could not be used, and why (in words, with units).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SkippedSweep {
     /// The swept joint.
     pub joint: String,

@@ -170,6 +170,9 @@ pub struct CalibrationReport {
     pub axes: Vec<JointAxis>,
     /// Revolute joints without a sweep: they keep their nominal orientation.
     pub unswept: Vec<String>,
+    /// The sweep groups that could not be used, with the reason (the others were used).
+    #[serde(default)]
+    pub skipped_sweeps: Vec<crate::axis::SkippedSweep>,
     /// Errors on the identification poses, when poses were given.
     pub identify: Option<BeforeAfter>,
     /// Errors on the validation poses, when given.
@@ -338,6 +341,7 @@ impl CalibrationReport {
             sweeps,
             axes: cal.axes.clone(),
             unswept: cal.unswept.clone(),
+            skipped_sweeps: cal.skipped_sweeps.clone(),
             identify: identify.map(before_after),
             validate: validate.map(before_after),
             noise_floor_mean_m: noise_floor,
