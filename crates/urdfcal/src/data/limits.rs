@@ -71,8 +71,14 @@ impl std::fmt::Display for JointRangeReport {
             .map(|e| {
                 let unit = if e.prismatic { "m" } else { "rad" };
                 format!(
-                    "{} in {} of {} rows (worst {:.6} {unit} at line {}; limits {:.6}..{:.6} {unit})",
-                    e.joint, e.count, self.rows, e.worst, e.worst_line, e.lower, e.upper
+                    "{} in {} of {} rows (worst {} {unit} at line {}; limits {}..{} {unit})",
+                    e.joint,
+                    e.count,
+                    self.rows,
+                    short(e.worst),
+                    e.worst_line,
+                    short(e.lower),
+                    short(e.upper)
                 )
             })
             .collect();
@@ -131,9 +137,10 @@ pub fn check_joint_values(
                     line: *line,
                     joint: name.clone(),
                     message: format!(
-                        "{v} rad is beyond ±{reach:.4} rad ({:.1} deg), more than a \
-                         revolute joint turns",
-                        reach.to_degrees()
+                        "{} rad is beyond ±{} rad ({} deg), more than a revolute joint turns",
+                        short(v),
+                        short(reach),
+                        short(reach.to_degrees())
                     ),
                     hint: Some("angles in degrees? use --angles deg".into()),
                 });
@@ -163,6 +170,28 @@ pub fn check_joint_values(
     Ok(report)
 }
 
+/// `v` with at most 6 significant digits (`1.70168`, `1e+308`), for messages.
+pub(crate) fn short(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-4..1e6).contains(&a) {
+        let e = format!("{v:.5e}");
+        let (m, x) = e.split_once('e').unwrap_or((&e, "0"));
+        let m = m.trim_end_matches('0').trim_end_matches('.');
+        format!("{m}e{x}")
+    } else {
+        let s = format!(
+            "{:.*}",
+            (5 - a.log10().floor().max(-5.0) as i32).clamp(0, 9) as usize,
+            v
+        );
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    }
+}
+
 impl PoseSet {
     /// [`check_joint_values`] on these poses.
     pub fn check_limits(&self, chain: &Chain) -> Result<JointRangeReport, DataError> {
@@ -181,5 +210,28 @@ impl SweepSet {
             lines.extend_from_slice(&s.lines);
         }
         check_joint_values(chain, &self.file, &self.joint_names, &q, &lines)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short;
+
+    #[test]
+    fn short_numbers_have_at_most_6_significant_digits() {
+        for (v, want) in [
+            (1.7016800000001, "1.70168"),
+            (-2.2, "-2.2"),
+            (1e308, "1e308"),
+            (1e300, "1e300"),
+            (2.5e-10, "2.5e-10"),
+            (-1.23456789e-7, "-1.23457e-7"),
+            (0.0, "0"),
+            (123456.7, "123457"),
+            (6.293185307179586, "6.29319"),
+            (360.0, "360"),
+        ] {
+            assert_eq!(short(v), want, "{v}");
+        }
     }
 }

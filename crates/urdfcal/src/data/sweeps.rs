@@ -59,9 +59,13 @@ impl Sweep {
                 for (j, (&v, &f)) in self.joints(i, dof).iter().zip(first).enumerate() {
                     if Some(j) != moving && (v - f).abs() > MOVING_TOLERANCE {
                         return Some(format!(
-                            "joint '{}' moved from {f} (line {}) to {v} (line {}): only the \
+                            "joint '{}' moved from {} (line {}) to {} (line {}): only the \
                              swept joint may move",
-                            names[j], self.lines[0], self.lines[i]
+                            names[j],
+                            super::limits::short(f),
+                            self.lines[0],
+                            super::limits::short(v),
+                            self.lines[i]
                         ));
                     }
                 }

@@ -448,10 +448,24 @@ fn regression_planes_warn_when_vertical() {
     )
     .unwrap();
     assert!(!fits.iter().any(vertical));
-    // Noise-free, an exactly vertical plane is refused by the regression (naming the
-    // joint), not silently fitted.
+    // Noise-free, an exactly vertical plane is refused by the regression, not silently
+    // fitted: each such sweep is skipped, naming the joint and the reason, and the one
+    // usable sweep (left_s0, a horizontal plane) is used.
     let exact = simulate(paper_robot(&Urdf::baxter(), false).unwrap(), &noise_free()).unwrap();
     let mut params = exact.robot.nominal_params.clone();
-    let e = measure(&exact.robot.chain, &mut params, &exact.sweeps, &reg).unwrap_err();
-    assert!(e.to_string().contains("left_s1"), "{e}");
+    let m = urdfcal::axis::fit_sweeps(&exact.robot.chain, &exact.sweeps, &reg).unwrap();
+    let used: Vec<&str> = m.fits.iter().map(|f| f.joint.as_str()).collect();
+    assert_eq!(used, ["left_s0"]);
+    let skipped: Vec<&str> = m.skipped.iter().map(|s| s.joint.as_str()).collect();
+    assert_eq!(
+        skipped,
+        ["left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2"]
+    );
+    let msg = m.skipped[0].to_string();
+    assert!(
+        msg.starts_with("the sweep of 'left_s1' (lines ") && msg.contains("is skipped: "),
+        "{msg}"
+    );
+    assert_eq!(m.unswept, skipped);
+    measure(&exact.robot.chain, &mut params, &exact.sweeps, &reg).unwrap();
 }
