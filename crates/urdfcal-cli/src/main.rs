@@ -7,6 +7,7 @@
 mod checks;
 mod cmd;
 mod common;
+mod input;
 mod json;
 mod table;
 

@@ -1,9 +1,8 @@
 //! `urdfcal calibrate`: identify the robot's geometry from measurements and write the
 //! corrected URDF and a JSON report.
 
-use crate::common::{
-    choices, note_ignored, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs,
-};
+use crate::common::{choices, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
+use crate::input::{read_poses, read_sweeps, warn_skipped, AxisArgs, InputArgs};
 use crate::table::Table;
 use std::path::PathBuf;
 use urdfcal::axis::PlaneMethod;
@@ -14,7 +13,6 @@ use urdfcal::calibrate::verdict::Usability;
 use urdfcal::calibrate::{
     calibrate, CalibrateOptions, Calibration, EkfPreset, KfConfig, KfPreset, Method,
 };
-use urdfcal::data::{PoseSet, SweepSet};
 use urdfcal::estimate::lm::Loss;
 use urdfcal::model::patch::origin_edits;
 use urdfcal::model::Chain;
@@ -150,7 +148,8 @@ pub struct Args {
     robot: RobotArgs,
     #[command(flatten)]
     tool: ToolArgs,
-    /// Poses CSV (joint columns in radians, x,y,z in metres).
+    /// Poses CSV (joint columns in radians, x,y,z in metres; other names and units
+    /// with --columns, --joint-map, --couple, --angles, --units).
     #[arg(long, value_name = "P.csv")]
     poses: Option<PathBuf>,
     /// Sweeps CSV of the axis method.
@@ -163,6 +162,10 @@ pub struct Args {
     method: Option<Method>,
     #[command(flatten)]
     est: EstimateArgs,
+    #[command(flatten)]
+    input: InputArgs,
+    #[command(flatten)]
+    axis: AxisArgs,
     /// Held-out poses to report the accuracy on.
     #[arg(long, value_name = "V.csv")]
     validate: Option<PathBuf>,
@@ -213,16 +216,13 @@ pub fn run(a: Args) -> CliResult {
     // given) as axis priors. The paper's two-step method is `--method axis+kf`.
     let method = a.method.unwrap_or(Method::Lm);
     let mut opts = a.est.options(method)?;
-    let names = chain.joint_names();
+    a.axis.apply(&mut opts.axis)?;
+    let read = a.input.options(Some(chain))?;
     let poses = a
         .poses
         .as_ref()
-        .map(|p| PoseSet::from_path(p, &names))
+        .map(|p| read_poses(p, "--poses", chain, &read))
         .transpose()?;
-    if let Some(p) = &poses {
-        note_ignored(p.file(), p.ignored_columns());
-        crate::checks::joint_values(p, "--poses")?;
-    }
     if method.needs_poses() && poses.is_none() {
         return Err(CliError::with_hint(
             format!("method '{}' needs measured poses", method.as_str()),
@@ -238,20 +238,13 @@ pub fn run(a: Args) -> CliResult {
     let sweeps = a
         .sweeps
         .as_ref()
-        .map(|p| SweepSet::from_path(p, Some(&names)))
+        .map(|p| read_sweeps(p, "--sweeps", Some(chain), &read))
         .transpose()?;
-    if let Some(s) = &sweeps {
-        note_ignored(&s.file, &s.ignored_columns);
-        crate::checks::sweep_joint_values(s, "--sweeps")?;
-    }
     let validate = a
         .validate
         .as_ref()
-        .map(|p| PoseSet::from_path(p, &names))
+        .map(|p| read_poses(p, "--validate", chain, &read))
         .transpose()?;
-    if let Some(v) = &validate {
-        crate::checks::joint_values(v, "--validate")?;
-    }
     let nominal = chain.nominal_params(a.tool.point());
     let frame = poses
         .as_ref()
@@ -318,14 +311,20 @@ pub fn run(a: Args) -> CliResult {
         }
         write_all(&outputs)?;
     }
-    // Questionable axis fits (e.g. regression planes that are nearly vertical) are
-    // reported on stderr, as `urdfcal axes` does, whatever the output format.
+    // Skipped sweep groups and questionable axis fits (e.g. regression planes that are
+    // nearly vertical) are reported on stderr, as `urdfcal axes` does, whatever the
+    // output format.
+    let sweeps_file = sweeps.as_ref().map_or("", |s| s.file.as_str());
+    warn_skipped(&cal.skipped_sweeps, sweeps_file);
     for s in &cal.sweeps {
         for w in &s.fit.warnings {
             eprintln!(
-                "warning: {} ({}): {w}",
+                "warning: {sweeps_file}: the sweep of '{}'{}: {w}",
                 s.joint,
-                s.target.as_deref().unwrap_or("-")
+                s.target
+                    .as_deref()
+                    .map(|t| format!(" (target '{t}')"))
+                    .unwrap_or_default()
             );
         }
     }

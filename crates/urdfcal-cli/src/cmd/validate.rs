@@ -1,14 +1,12 @@
 //! `urdfcal validate`: position errors of a (calibrated) model on measured poses.
 
-use crate::common::{
-    note_ignored, write_all, CliError, CliResult, Files, Output, Robot, RobotArgs, ToolArgs,
-};
+use crate::common::{write_all, CliError, CliResult, Files, Output, Robot, RobotArgs, ToolArgs};
+use crate::input::{read_poses, InputArgs};
 use crate::table::Table;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 use urdfcal::calibrate::fingerprint::chain_fingerprint;
 use urdfcal::calibrate::report::CalibrationReport;
-use urdfcal::data::PoseSet;
 use urdfcal::report::{ErrorStats, PoseErrors};
 
 #[derive(clap::Args)]
@@ -23,6 +21,8 @@ pub struct Args {
     /// Poses CSV (joint columns, x,y,z in metres; x_true,y_true,z_true if known).
     #[arg(long, value_name = "P.csv")]
     poses: PathBuf,
+    #[command(flatten)]
+    input: InputArgs,
     /// Per-pose errors CSV (metres).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
@@ -75,10 +75,8 @@ pub fn run(a: Args) -> CliResult {
         check_report(&report, rep, &r, a.force)?;
         params = report.frames_on(chain);
     }
-    let names = chain.joint_names();
-    let poses = PoseSet::from_path(&a.poses, &names)?;
-    crate::checks::joint_values(&poses, "--poses")?;
-    note_ignored(poses.file(), poses.ignored_columns());
+    let read = a.input.options(Some(chain))?;
+    let poses = read_poses(&a.poses, "--poses", chain, &read)?;
     let kin = chain.kinematics(params.as_slice());
     let errs = PoseErrors::of(&kin, &poses);
     let sum = errs.summary();

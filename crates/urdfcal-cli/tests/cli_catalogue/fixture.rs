@@ -69,7 +69,6 @@ pub fn build(big: bool) -> tempfile::TempDir {
     let read = |n: &str| std::fs::read_to_string(d.join(n)).unwrap();
     let write = |n: &str, t: &str| std::fs::write(d.join(n), t).unwrap();
     let identify = read("identify.csv");
-    let validate = read("validate.csv");
 
     // Poses: 150 copies of one pose (rank 3); sigma 0; a joint value of 1e308; a long
     // cell; a header only.
