@@ -2,6 +2,7 @@
 //! Jacobians it decides from, built from the measurement model.
 
 use super::error::CalibError;
+use super::model::resolve_names;
 use super::options::{CalibrateOptions, NonlinearOptions};
 use crate::axis::{fit_sweeps, AxisFitOptions};
 use crate::data::{PoseSet, SweepSet};
@@ -9,7 +10,9 @@ use crate::model::{Chain, Params};
 use crate::params::identifiability::IdentOptions;
 use crate::params::selection::{scaled_rank, select, DataSize, Selection, ANALYSIS_MAX_POSES};
 use crate::params::Registry;
-use crate::problem::{AxisPrior, AxisPriors, Measurements, PointMeasurements, Problem};
+use crate::problem::{
+    AxisPrior, AxisPriors, Measurements, ParamPriors, PointMeasurements, Problem,
+};
 use crate::sim::{joint_ranges, uniform_joints};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -63,16 +66,29 @@ pub(super) fn pose_sigmas(
     Ok(sigma)
 }
 
-/// Candidate parameters of the selected groups.
+/// Candidate parameters: the selected groups, plus [`NonlinearOptions::free`], minus
+/// [`NonlinearOptions::fix`] (ascending).
 pub(super) fn candidates(
     registry: &Registry,
     opts: &NonlinearOptions,
 ) -> Result<Vec<usize>, CalibError> {
-    let c = registry.groups(&opts.groups);
+    let mut c = registry.groups(&opts.groups);
+    let free = resolve_names(registry, &opts.free, "--free").map_err(CalibError::Invalid)?;
+    let fix = resolve_names(registry, &opts.fix, "--fix").map_err(CalibError::Invalid)?;
+    if let Some(&i) = free.iter().find(|i| fix.contains(i)) {
+        return Err(CalibError::Invalid(format!(
+            "--fix and --free both name {}",
+            registry.params[i].name
+        )));
+    }
+    c.extend(free);
+    c.sort_unstable();
+    c.dedup();
+    c.retain(|i| !fix.contains(i));
     if c.is_empty() {
         return Err(CalibError::Invalid(
             "no parameters selected: choose at least one of positions, orientations, \
-             offsets, base, tool"
+             offsets, base, tool (or name some with --free)"
                 .into(),
         ));
     }
@@ -114,20 +130,23 @@ fn random_poses(chain: &Chain, n: usize) -> PoseSet {
     )
 }
 
-/// The whitened Jacobian of `points` and `priors` at `start` for `candidates`.
+/// The whitened Jacobian of `points`, `priors` and `params` at `start` for `candidates`.
 fn jacobian(
     chain: &Chain,
     start: &Params,
     candidates: &[usize],
     points: &PointMeasurements<'_>,
     priors: &AxisPriors<'_>,
+    params: &ParamPriors,
 ) -> Result<nalgebra::DMatrix<f64>, CalibError> {
-    let kinds: Vec<&dyn Measurements> = vec![points, priors];
+    let kinds: Vec<&dyn Measurements> = vec![points, priors, params];
     let problem = Problem::new(chain, start, candidates.to_vec(), kinds)?;
     Ok(problem.stacked_jacobian(&start.select(candidates)))
 }
 
-/// Analyses `candidates` at the full vector `start` over `points` and `priors`.
+/// Analyses `candidates` at the full vector `start` over `points`, `priors` and the
+/// parameter priors `params` (a parameter with a prior is always identifiable).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn select_on_data(
     chain: &Chain,
     registry: &Registry,
@@ -135,6 +154,7 @@ pub(super) fn select_on_data(
     candidates: &[usize],
     points: &PointMeasurements<'_>,
     priors: &AxisPriors<'_>,
+    params: &ParamPriors,
     opts: &IdentOptions,
 ) -> Result<Selection, CalibError> {
     let poses = points.poses();
@@ -145,7 +165,7 @@ pub(super) fn select_on_data(
     let random = random_poses(chain, candidates.len() + 20);
     let random_points = PointMeasurements::new(&random, vec![typical_sigma; random.len()]);
     let structural_rank = scaled_rank(
-        &jacobian(chain, start, candidates, &random_points, priors)?,
+        &jacobian(chain, start, candidates, &random_points, priors, params)?,
         opts,
     );
 
@@ -155,14 +175,14 @@ pub(super) fn select_on_data(
     let mut j = None;
     if let Some((sub, sub_sigma, _)) = analysis_subset(points) {
         let sub_points = PointMeasurements::new(&sub, sub_sigma);
-        let js = jacobian(chain, start, candidates, &sub_points, priors)?;
+        let js = jacobian(chain, start, candidates, &sub_points, priors, params)?;
         if scaled_rank(&js, opts) >= structural_rank {
             j = Some(js);
         }
     }
     let j = match j {
         Some(j) => j,
-        None => jacobian(chain, start, candidates, points, priors)?,
+        None => jacobian(chain, start, candidates, points, priors, params)?,
     };
     let size = DataSize {
         file: poses.file.clone(),
@@ -178,6 +198,25 @@ pub(super) fn select_on_data(
         &size,
         opts,
     )?)
+}
+
+/// The parameter priors of [`NonlinearOptions::priors`] on `candidates`, centred on
+/// `nominal`.
+pub(super) fn param_priors(
+    registry: &Registry,
+    nominal: &Params,
+    candidates: &[usize],
+    opts: &NonlinearOptions,
+) -> ParamPriors {
+    match &opts.priors {
+        None => ParamPriors::none(),
+        Some(p) => ParamPriors::new(
+            p.for_slots(registry, candidates)
+                .into_iter()
+                .map(|(i, s)| (i, nominal[i], s))
+                .collect(),
+        ),
+    }
 }
 
 fn median(v: &[f64]) -> f64 {
@@ -228,6 +267,7 @@ pub fn identifiability(
     let cands = candidates(&registry, &opts.nonlinear)?;
     let points = PointMeasurements::new(poses, sigma);
     let priors = AxisPriors::new(chain, priors);
+    let params = param_priors(&registry, nominal, &cands, &opts.nonlinear);
     select_on_data(
         chain,
         &registry,
@@ -235,6 +275,7 @@ pub fn identifiability(
         &cands,
         &points,
         &priors,
+        &params,
         &ident_options(&opts.nonlinear),
     )
 }

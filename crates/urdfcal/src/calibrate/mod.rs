@@ -32,19 +32,23 @@ pub mod compare;
 mod error;
 pub mod identify;
 mod linear;
+pub mod model;
 pub mod nonlinear;
 mod options;
 pub mod report;
 mod result;
 mod run;
+pub mod select;
 pub mod study;
 
 pub use crate::axis::{JointAxis, SweepFit};
 pub use crate::params::Selection;
 pub use error::CalibError;
 pub use identify::{axis_priors, identifiability};
+pub use model::{CvOptions, GroupPrior, GroupPriors, WeakRule};
 pub use options::{
     CalibrateOptions, EkfConfig, EkfPreset, KfConfig, KfPreset, Method, NonlinearOptions,
 };
-pub use result::{Calibration, DownweightedPose, EkfSummary, LmLeg, LmSummary, Refit};
+pub use result::{Calibration, DownweightedPose, EkfSummary, LmLeg, LmSummary, Refit, WeakParam};
 pub use run::calibrate;
+pub use select::{CvCandidate, ModelSelection};

@@ -80,17 +80,23 @@
 
 use super::error::CalibError;
 use super::identify::{
-    analysis_subset, axis_priors, candidates, ident_options, pose_sigmas, select_on_data,
+    analysis_subset, axis_priors, candidates, ident_options, param_priors, pose_sigmas,
+    select_on_data,
 };
+use super::model::resolve_names;
 use super::options::{CalibrateOptions, EkfPreset, Method, NonlinearOptions};
-use super::result::{Calibration, DownweightedPose, EkfSummary, LmLeg, LmSummary, Refit};
+use super::result::{
+    Calibration, DownweightedPose, EkfSummary, LmLeg, LmSummary, Refit, WeakParam,
+};
 use crate::data::{PoseSet, SweepSet};
 use crate::estimate::ekf::{self, EkfOptions};
 use crate::estimate::lm::{self, LmOptions, Termination};
 use crate::estimate::KfSettings;
 use crate::model::{Chain, Params};
 use crate::params::{fix_order, Selection, Unit};
-use crate::problem::{AxisPrior, AxisPriors, Measurements, PointMeasurements, PoseSteps, Problem};
+use crate::problem::{
+    AxisPrior, AxisPriors, Measurements, ParamPriors, PointMeasurements, PoseSteps, Problem,
+};
 use crate::report::Information;
 
 /// The data of one nonlinear fit.
@@ -98,11 +104,12 @@ struct Data<'a> {
     chain: &'a Chain,
     points: PointMeasurements<'a>,
     priors: AxisPriors<'a>,
+    params: ParamPriors,
 }
 
 impl Data<'_> {
     fn problem(&self, start: &Params, kept: &[usize]) -> Result<Problem<'_>, CalibError> {
-        let kinds: Vec<&dyn Measurements> = vec![&self.points, &self.priors];
+        let kinds: Vec<&dyn Measurements> = vec![&self.points, &self.priors, &self.params];
         Ok(Problem::new(self.chain, start, kept.to_vec(), kinds)?)
     }
 
@@ -141,6 +148,7 @@ pub(super) fn run(
         chain,
         points: PointMeasurements::new(poses, sigma),
         priors: AxisPriors::new(chain, &priors),
+        params: param_priors(&out.registry, &out.nominal, &cands, nl),
     };
     let selection = select_on_data(
         chain,
@@ -149,11 +157,13 @@ pub(super) fn run(
         &cands,
         &data.points,
         &data.priors,
+        &data.params,
         &ident_options(nl),
     )?;
+    out.priors = nl.priors.clone();
     match opts.method {
         Method::Ekf => run_ekf(&data, &selection, nl, out)?,
-        _ => run_lm(&data, &selection, nl, out)?,
+        _ => run_lm(&data, &selection, nl, opts.sigma_fixed, out)?,
     }
     out.identifiability = Some(selection);
     Ok(())
@@ -186,18 +196,26 @@ fn lm_fit(
 struct SolutionCheck {
     at_solution: Option<Selection>,
     poorly_determined: Vec<(String, f64)>,
+    weak: Vec<WeakParam>,
     fixed: Vec<usize>,
 }
 
 /// The parameters the first solution `params` shows the data do not determine: exact
-/// dependencies there (when LM found the Jacobian rank-deficient) and parameters whose
-/// standard error exceeds the bounds, fixed one at a time in [`fix_order`].
+/// dependencies there (when LM found the Jacobian rank-deficient), parameters whose
+/// standard error (stated σ) exceeds the bounds, and, unless [`WeakRule::keep`], weak
+/// parameters (standard error with the a-posteriori σ, `sigma_scale` times the stated
+/// one, above [`WeakRule::threshold`]; not those with a prior or freed by name), fixed
+/// one at a time in [`fix_order`]. With `keep` the weak ones are only listed.
+///
+/// [`WeakRule::keep`]: crate::calibrate::WeakRule::keep
+/// [`WeakRule::threshold`]: crate::calibrate::WeakRule::threshold
 fn check_solution(
     data: &Data<'_>,
     out: &Calibration,
     params: &Params,
     kept: &[usize],
     rank_deficient: bool,
+    sigma_scale: f64,
     nl: &NonlinearOptions,
 ) -> Result<SolutionCheck, CalibError> {
     let reg = &out.registry;
@@ -211,6 +229,7 @@ fn check_solution(
             kept,
             &data.points,
             &data.priors,
+            &data.params,
             &ident_options(nl),
         )?;
         remaining = again.kept.clone();
@@ -218,7 +237,10 @@ fn check_solution(
     }
     let info = information(data, params, kept)?;
     let order = fix_order(data.chain, kept);
+    let freed = resolve_names(reg, &nl.free, "--free").map_err(CalibError::Invalid)?;
+    let exempt = |i: usize| freed.contains(&i) || data.params.priors().iter().any(|p| p.0 == i);
     let mut poor = Vec::new();
+    let mut weak = Vec::new();
     loop {
         let pos: Vec<usize> = remaining
             .iter()
@@ -229,16 +251,41 @@ fn check_solution(
             Unit::Metre => nl.max_std_m,
             Unit::Radian => nl.max_std_rad,
         };
-        let worst = order.iter().copied().find(|i| {
-            remaining
+        let se_of = |i: usize| remaining.iter().position(|r| *r == i).map(|k| se[k]);
+        let undetermined = |i: usize| se_of(i).is_some_and(|s| s.is_nan() || s > bound(i));
+        let is_weak = |i: usize| {
+            !exempt(i)
+                && se_of(i).is_some_and(|s| s * sigma_scale > nl.weak.threshold(reg.params[i].unit))
+        };
+        if let Some(i) = order.iter().copied().find(|&i| undetermined(i)) {
+            let k = remaining.iter().position(|r| *r == i).unwrap_or(0);
+            poor.push((reg.params[i].name.clone(), se[k]));
+            remaining.remove(k);
+        } else if nl.weak.keep {
+            weak = order
                 .iter()
-                .position(|r| r == i)
-                .is_some_and(|k| se[k].is_nan() || se[k] > bound(*i))
-        });
-        let Some(i) = worst else { break };
-        let k = remaining.iter().position(|r| *r == i).unwrap_or(0);
-        poor.push((reg.params[i].name.clone(), se[k]));
-        remaining.remove(k);
+                .copied()
+                .filter(|&i| is_weak(i))
+                .map(|i| WeakParam {
+                    name: reg.params[i].name.clone(),
+                    std_error: se_of(i).unwrap_or(f64::NAN) * sigma_scale,
+                    threshold: nl.weak.threshold(reg.params[i].unit),
+                    fixed: false,
+                })
+                .collect();
+            break;
+        } else if let Some(i) = order.iter().copied().find(|&i| is_weak(i)) {
+            let k = remaining.iter().position(|r| *r == i).unwrap_or(0);
+            weak.push(WeakParam {
+                name: reg.params[i].name.clone(),
+                std_error: se[k] * sigma_scale,
+                threshold: nl.weak.threshold(reg.params[i].unit),
+                fixed: true,
+            });
+            remaining.remove(k);
+        } else {
+            break;
+        }
         if remaining.is_empty() {
             break;
         }
@@ -251,6 +298,7 @@ fn check_solution(
     Ok(SolutionCheck {
         at_solution,
         poorly_determined: poor,
+        weak,
         fixed,
     })
 }
@@ -264,7 +312,7 @@ fn information(data: &Data<'_>, at: &Params, kept: &[usize]) -> Result<Informati
         return Ok(Information::of_problem(&problem, &at.select(kept)));
     };
     let points = PointMeasurements::new(&sub, sigma).weighted(weight);
-    let kinds: Vec<&dyn Measurements> = vec![&points, &data.priors];
+    let kinds: Vec<&dyn Measurements> = vec![&points, &data.priors, &data.params];
     let problem = Problem::new(data.chain, at, kept.to_vec(), kinds)?;
     Ok(Information::of_problem(&problem, &at.select(kept)))
 }
@@ -288,6 +336,7 @@ fn run_lm(
     data: &Data<'_>,
     selection: &Selection,
     nl: &NonlinearOptions,
+    sigma_fixed: bool,
     out: &mut Calibration,
 ) -> Result<(), CalibError> {
     let mut kept = selection.kept.clone();
@@ -297,7 +346,24 @@ fn run_lm(
     let (mut params, mut rep) = lm_fit(data, &out.nominal, &kept, nl, first_cap)?;
     let mut legs = vec![leg("first", &rep)];
     let mut refit = None;
-    let check = check_solution(data, out, &params, &kept, rep.rank_deficient, nl)?;
+    // The a-posteriori σ of the first fit, for the weak rule (1: σ trusted or unknown).
+    let dof = rep.rows.saturating_sub(rep.rank);
+    let first_scale = (2.0 * rep.cost / dof as f64).sqrt();
+    let sigma_scale = if sigma_fixed || dof == 0 || !first_scale.is_finite() {
+        1.0
+    } else {
+        first_scale
+    };
+    let check = check_solution(
+        data,
+        out,
+        &params,
+        &kept,
+        rep.rank_deficient,
+        sigma_scale,
+        nl,
+    )?;
+    out.weak = check.weak.clone();
     if check.fixed.is_empty() && rep.termination == Termination::MaxIterations {
         let rest = nl.max_iterations - first_cap;
         if rest > 0 {
@@ -321,6 +387,11 @@ fn run_lm(
             first_cost: first.1,
             at_solution: check.at_solution,
             poorly_determined: check.poorly_determined,
+            weak: check
+                .weak
+                .iter()
+                .map(|w| (w.name.clone(), w.std_error))
+                .collect(),
             fixed: check.fixed,
         });
     }
@@ -398,11 +469,16 @@ fn run_ekf(
     let problem = Problem::new(data.chain, &out.nominal, kept.clone(), kinds)?;
     let (settings, row_sigma) = match cfg.preset {
         EkfPreset::Statistical => {
+            // The parameter priors (--prior), where given, are the filter's P0.
+            let given = data.params.priors();
             let prior: Vec<f64> = kept
                 .iter()
-                .map(|&i| match out.registry.params[i].unit {
-                    Unit::Metre => cfg.prior_std_m,
-                    Unit::Radian => cfg.prior_std_rad,
+                .map(|&i| match given.iter().find(|p| p.0 == i) {
+                    Some(p) => p.2,
+                    None => match out.registry.params[i].unit {
+                        Unit::Metre => cfg.prior_std_m,
+                        Unit::Radian => cfg.prior_std_rad,
+                    },
                 })
                 .collect();
             (KfSettings::ekf_default(1.0, &prior), true)

@@ -1,5 +1,6 @@
 //! What a calibration is asked to do: the method and its settings.
 
+use super::model::{CvOptions, GroupPriors, WeakRule};
 use crate::axis::AxisFitOptions;
 use crate::estimate::lm::Loss;
 use crate::estimate::{Covariance, KfSettings};
@@ -297,6 +298,20 @@ pub struct NonlinearOptions {
     pub max_std_rad: f64,
     /// EKF settings.
     pub ekf: EkfConfig,
+    /// Weakly determined parameters: fixed unless [`WeakRule::keep`]
+    /// ([`crate::calibrate::model`]). Default: fixed, threshold 0.5 × (10 mm, 20 mrad).
+    pub weak: WeakRule,
+    /// Parameter names or globs never to estimate (`--fix`). Default none.
+    pub fix: Vec<String>,
+    /// Parameter names or globs to estimate whatever [`NonlinearOptions::groups`] says,
+    /// exempt from the weak rule (`--free`). Default none.
+    pub free: Vec<String>,
+    /// Gaussian priors centred on nominal: the fit is then a maximum a posteriori
+    /// estimate (`--prior`). Default none.
+    pub priors: Option<GroupPriors>,
+    /// Cross-validated choice among nested models (`--select cv[:K]`;
+    /// [`crate::calibrate::select`]). Default none: the model of `groups`.
+    pub select: Option<CvOptions>,
 }
 
 impl Default for NonlinearOptions {
@@ -311,6 +326,11 @@ impl Default for NonlinearOptions {
             max_std_m: 0.1,
             max_std_rad: 0.1,
             ekf: EkfConfig::default(),
+            weak: WeakRule::default(),
+            fix: Vec::new(),
+            free: Vec::new(),
+            priors: None,
+            select: None,
         }
     }
 }

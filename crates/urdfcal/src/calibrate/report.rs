@@ -5,8 +5,10 @@
 //! values, not keys). Fields a reader does not need may be missing from older files
 //! only where marked `#[serde(default)]`.
 
+use super::model::GroupPriors;
 use super::options::KfConfig;
-use super::result::{Calibration, EkfSummary, LmSummary};
+use super::result::{Calibration, EkfSummary, LmSummary, WeakParam};
+use super::select::ModelSelection;
 use crate::axis::{AxisWarning, JointAxis};
 use crate::data::PoseSet;
 use crate::model::patch::origin_edits;
@@ -128,6 +130,14 @@ pub struct IdentSummary {
     pub near_unidentifiable: Vec<String>,
     /// Parameters fixed after the fit because the data left them undetermined.
     pub fixed_after_fit: Vec<String>,
+    /// Weakly determined parameters of the first solution (`lm`), fixed or kept
+    /// ([`crate::calibrate::model`]).
+    #[serde(default)]
+    pub weak: Vec<WeakParam>,
+    /// Set when the data reach a lower rank than the model allows: the warning (the
+    /// parameters they cannot see are in `fixed`).
+    #[serde(default)]
+    pub unseen: Option<String>,
 }
 
 /// Everything `calibrate` reports.
@@ -186,6 +196,12 @@ pub struct CalibrationReport {
     pub lm: Option<LmSummary>,
     /// What the iterated EKF did (method `ekf`).
     pub ekf: Option<EkfSummary>,
+    /// The priors when the fit is a maximum a posteriori estimate (`--prior`).
+    #[serde(default)]
+    pub priors: Option<GroupPriors>,
+    /// The cross-validated model choice (`--select cv`).
+    #[serde(default)]
+    pub model_selection: Option<ModelSelection>,
 }
 
 impl CalibrationReport {
@@ -316,6 +332,8 @@ impl CalibrationReport {
                 .and_then(|l| l.refit.as_ref())
                 .map(|r| r.fixed.iter().map(|&i| name(i)).collect())
                 .unwrap_or_default(),
+            weak: cal.weak.clone(),
+            unseen: sel.unseen.as_ref().map(|u| u.message()),
         });
         CalibrationReport {
             urdfcal_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -346,6 +364,8 @@ impl CalibrationReport {
             identifiability,
             lm: cal.lm.clone(),
             ekf: cal.ekf.clone(),
+            priors: cal.priors.clone(),
+            model_selection: cal.model_selection.clone(),
         }
     }
 }

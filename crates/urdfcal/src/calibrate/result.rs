@@ -1,6 +1,8 @@
 //! What a calibration produced.
 
+use super::model::GroupPriors;
 use super::options::{EkfConfig, Method};
+use super::select::ModelSelection;
 use crate::axis::{JointAxis, SweepFit};
 use crate::estimate::lm::{Loss, Termination};
 use crate::model::Params;
@@ -46,6 +48,26 @@ pub struct Calibration {
     /// Whether the statistics trust the stated σ (else they are scaled by
     /// `residual_scale`; see [`crate::calibrate::CalibrateOptions::sigma_fixed`]).
     pub sigma_fixed: bool,
+    /// `lm`: the weak parameters of the first solution ([`crate::calibrate::model`]),
+    /// fixed or (with `--keep-weak`) kept.
+    pub weak: Vec<WeakParam>,
+    /// The priors of a maximum a posteriori fit (`lm`, `ekf` with `--prior`).
+    pub priors: Option<GroupPriors>,
+    /// The cross-validated model choice (`--select cv`).
+    pub model_selection: Option<ModelSelection>,
+}
+
+/// A weakly determined parameter ([`crate::calibrate::model`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WeakParam {
+    /// Its name.
+    pub name: String,
+    /// Its standard error at the first solution, a-posteriori σ (m or rad).
+    pub std_error: f64,
+    /// The threshold it exceeded (m or rad).
+    pub threshold: f64,
+    /// Whether it was fixed at nominal (else kept, `--keep-weak`).
+    pub fixed: bool,
 }
 
 impl Calibration {
@@ -67,6 +89,9 @@ impl Calibration {
             ekf: None,
             residual_scale: None,
             sigma_fixed: false,
+            weak: vec![],
+            priors: None,
+            model_selection: None,
         }
     }
 
@@ -191,6 +216,10 @@ pub struct Refit {
     /// [`crate::calibrate::NonlinearOptions::max_std_rad`], in the order they were
     /// fixed (by [`crate::params::fix_order`]), with that standard error.
     pub poorly_determined: Vec<(String, f64)>,
+    /// Weak parameters fixed ([`crate::calibrate::model`]): name and standard error
+    /// (a-posteriori σ), in the order they were fixed.
+    #[serde(default)]
+    pub weak: Vec<(String, f64)>,
     /// Every parameter the refit fixed (full-vector indices).
     pub fixed: Vec<usize>,
 }

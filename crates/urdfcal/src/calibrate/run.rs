@@ -5,6 +5,7 @@ use super::linear;
 use super::nonlinear;
 use super::options::{CalibrateOptions, Method};
 use super::result::Calibration;
+use super::select::cross_validate;
 use crate::data::{PoseSet, SweepSet};
 use crate::model::{Chain, Params};
 use crate::params::Registry;
@@ -37,7 +38,17 @@ pub fn calibrate(
     out.sigma_fixed = opts.sigma_fixed;
     if matches!(method, Method::Lm | Method::Ekf) {
         let p = need_poses()?;
-        nonlinear::run(chain, p, sweeps, opts, &mut out)?;
+        if let Some(cv) = &opts.nonlinear.select {
+            let ms = cross_validate(chain, nominal, p, sweeps, opts, cv)?;
+            let chosen = CalibrateOptions {
+                nonlinear: ms.apply(&opts.nonlinear),
+                ..opts.clone()
+            };
+            nonlinear::run(chain, p, sweeps, &chosen, &mut out)?;
+            out.model_selection = Some(ms);
+        } else {
+            nonlinear::run(chain, p, sweeps, opts, &mut out)?;
+        }
         out.residual_scale = residual_scale(chain, &out, p, opts.sigma_m);
         return Ok(out);
     }

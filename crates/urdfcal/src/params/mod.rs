@@ -318,4 +318,4 @@ pub mod selection;
 
 pub use crate::model::Params;
 pub use fix::{fix_order, fix_priority};
-pub use selection::{SelectError, Selection};
+pub use selection::{SelectError, Selection, Unseen};

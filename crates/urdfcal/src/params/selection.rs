@@ -8,8 +8,10 @@
 //! **Structural rank.** The same Jacobian over `n + 20` joint vectors drawn uniformly
 //! within the joint limits (seeded, `n` candidates) gives the rank the model allows for
 //! these parameter groups. If the data reach a lower rank, the poses are too few or do
-//! not move the joints enough: that is an error ([`SelectError::InsufficientPoses`]),
-//! not something to paper over by fixing more parameters.
+//! not move the joints enough (single-joint sweeps, a restricted range): the parameters
+//! in the span of the others are fixed as for a structural dependency, the rest is
+//! fitted, and [`Selection::unseen`] says so (a warning). Only data that determine
+//! nothing at all (rank 0) are an error ([`SelectError::InsufficientPoses`]).
 //!
 //! **Large data sets.** Beyond [`ANALYSIS_MAX_POSES`] poses the analysis may run on that
 //! many evenly spaced poses (and every prior) when they reach the structural rank,
@@ -32,7 +34,7 @@ pub const ANALYSIS_MAX_POSES: usize = 3000;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SelectError {
-    /// The data reach a lower rank than the model allows.
+    /// The data determine none of the candidate parameters (rank 0).
     #[error(
         "{file}: {poses} poses ({rows} equations) determine only {rank} of the \
          {structural_rank} independent combinations the model allows for the \
@@ -84,6 +86,37 @@ pub struct Selection {
     pub report: IdentReport,
     /// Rank of the model's Jacobian over random joint vectors.
     pub structural_rank: usize,
+    /// Set when the data reach a lower rank than the model allows: the parameters they
+    /// cannot see are among [`Selection::fixed`] (a warning, not an error).
+    pub unseen: Option<Unseen>,
+}
+
+/// The data reach a lower rank than the model allows (see the module docs).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Unseen {
+    /// The poses file.
+    pub file: String,
+    /// Poses given.
+    pub poses: usize,
+    /// Rank the data reach.
+    pub rank: usize,
+    /// Rank the model allows.
+    pub structural_rank: usize,
+    /// Poses that could reach the structural rank at least (3 equations each).
+    pub need: usize,
+}
+
+impl Unseen {
+    /// The warning, in words.
+    pub fn message(&self) -> String {
+        format!(
+            "{}: {} poses determine only {} of the {} independent combinations the model \
+             allows: the parameters the data cannot see are fixed at nominal and the rest \
+             is fitted; to estimate them, measure more poses (at least {}) spread over the \
+             joint ranges",
+            self.file, self.poses, self.rank, self.structural_rank, self.need
+        )
+    }
 }
 
 /// Numerical rank of the column-scaled `j` (as [`analyse`] decides it).
@@ -126,7 +159,11 @@ pub fn select(
         .filter_map(|i| candidates.iter().position(|c| c == i))
         .collect();
     let rank = scaled_rank(j_data, opts);
-    if rank < structural_rank {
+    let need = structural_rank
+        .saturating_sub(2 * data.priors)
+        .div_ceil(3)
+        .max(1);
+    if rank == 0 {
         return Err(SelectError::InsufficientPoses {
             file: data.file.clone(),
             poses: data.poses,
@@ -134,9 +171,16 @@ pub fn select(
             rank,
             structural_rank,
             candidates: candidates.len(),
-            need: structural_rank.saturating_sub(2 * data.priors).div_ceil(3),
+            need,
         });
     }
+    let unseen = (rank < structural_rank).then(|| Unseen {
+        file: data.file.clone(),
+        poses: data.poses,
+        rank,
+        structural_rank,
+        need,
+    });
     let report = analyse(j_data, &names, &priority, opts)?;
     let kept = report.kept.iter().map(|&k| candidates[k]).collect();
     let fixed = report.fixed.iter().map(|f| candidates[f.index]).collect();
@@ -146,5 +190,6 @@ pub fn select(
         fixed,
         report,
         structural_rank,
+        unseen,
     })
 }

@@ -9,7 +9,8 @@
 //! [`LeastSquaresProblem`] Levenberg–Marquardt solves, and its point blocks are the EKF's
 //! steps ([`PoseSteps`]). A new kind of measurement (several points per pose, a 6-D
 //! pose, a distance) is one more implementation of [`Measurements`]; nothing else
-//! changes.
+//! changes. [`ParamPriors`] (Gaussian priors on single parameters) is one: with it the
+//! fit is a maximum a posteriori estimate.
 //!
 //! **Cost.** LM minimises `½ Σ_b ρ(‖r_b‖²)`; with every `W_b` right, `(JᵀJ)⁻¹` at the
 //! solution is the estimate's covariance.
@@ -25,10 +26,12 @@
 
 pub mod axis_prior;
 pub mod linear;
+pub mod param_prior;
 mod points;
 mod steps;
 
 pub use axis_prior::{AxisPrior, AxisPriors};
+pub use param_prior::ParamPriors;
 pub use points::PointMeasurements;
 pub use steps::PoseSteps;
 

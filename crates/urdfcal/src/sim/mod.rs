@@ -19,7 +19,7 @@
 pub mod paper;
 mod sample;
 
-pub use sample::{joint_ranges, sample_poses, sample_sweeps, uniform_joints};
+pub use sample::{joint_ranges, sample_poses, sample_poses_within, sample_sweeps, uniform_joints};
 
 use crate::data::{PoseSet, SweepSet};
 use crate::model::Chain;

@@ -55,8 +55,32 @@ pub fn sample_poses(
     stream: u64,
     file: &str,
 ) -> PoseSet {
+    sample_poses_within(
+        chain,
+        truth,
+        &joint_ranges(chain),
+        n,
+        sigma,
+        seed,
+        stream,
+        file,
+    )
+}
+
+/// As [`sample_poses`], uniform within `ranges` (one `(lower, upper)` per joint, e.g.
+/// part of [`joint_ranges`]: a data set that covers only some of the joint space).
+#[allow(clippy::too_many_arguments)]
+pub fn sample_poses_within(
+    chain: &Chain,
+    truth: &Kinematics,
+    ranges: &[(f64, f64)],
+    n: usize,
+    sigma: f64,
+    seed: u64,
+    stream: u64,
+    file: &str,
+) -> PoseSet {
     let mut r = rng(seed, stream);
-    let ranges = joint_ranges(chain);
     let dof = chain.dof();
     let mut set = PoseSet {
         file: file.to_string(),
@@ -70,7 +94,7 @@ pub fn sample_poses(
     };
     let mut q = Vec::with_capacity(dof);
     for _ in 0..n {
-        uniform_joints(&ranges, &mut r, &mut q);
+        uniform_joints(ranges, &mut r, &mut q);
         let p = truth.tool_position(&q);
         set.q.extend_from_slice(&q);
         set.measured.push(p + gauss3(&mut r, sigma));
