@@ -66,6 +66,28 @@ pub struct EstimateArgs {
     /// ekf: passes over the poses (1 = the plain EKF; more re-linearise).
     #[arg(long, default_value_t = 1)]
     pub ekf_passes: usize,
+    /// lm: keep weakly determined parameters (standard error above 0.5 × 10 mm or
+    /// 0.5 × 20 mrad) instead of fixing them at nominal.
+    #[arg(long)]
+    pub keep_weak: bool,
+    /// lm, ekf: parameters never to estimate: names as `urdfcal info` lists them, globs
+    /// with * and ? (e.g. left_w2.dphi.*,tool.z).
+    #[arg(long, value_name = "NAMES")]
+    pub fix: Option<String>,
+    /// lm, ekf: parameters to estimate whatever --params says, never fixed as weak
+    /// (names or globs as for --fix).
+    #[arg(long, value_name = "NAMES")]
+    pub free: Option<String>,
+    /// lm, ekf: Gaussian priors on the parameters around nominal, per group
+    /// (positions, orientations, offsets, base, tool) with a unit (mm, m, mrad, rad,
+    /// deg): the fit is then a maximum a posteriori estimate, e.g.
+    /// positions=5mm,orientations=10mrad,base=20mm,base=20mrad.
+    #[arg(long, value_name = "SPEC")]
+    pub prior: Option<String>,
+    /// lm, ekf: choose the model by K-fold cross-validation (cv = 5 folds, seeded) over
+    /// nested --params groups, weak parameters fixed or kept: cv or cv:K.
+    #[arg(long, value_name = "cv[:K]")]
+    pub select: Option<String>,
 }
 
 impl EstimateArgs {
@@ -125,6 +147,7 @@ impl EstimateArgs {
         nl.use_sweeps = !self.no_axis_priors;
         nl.ekf.passes = self.ekf_passes;
         nl.ekf.preset = self.ekf_preset;
+        crate::cmd::model_print::apply_model_args(self, nl)?;
         Ok(opts)
     }
 }
@@ -251,6 +274,7 @@ pub fn run(a: Args) -> CliResult {
         });
     }
     write_all(&outputs)?;
+    crate::cmd::model_print::warn_model(&report);
     // Questionable axis fits (e.g. regression planes that are nearly vertical) are
     // reported on stderr, as `urdfcal axes` does, whatever the output format.
     for s in &cal.sweeps {
@@ -266,6 +290,7 @@ pub fn run(a: Args) -> CliResult {
         println!("{json}");
     } else {
         print_summary(chain, &cal, &report);
+        crate::cmd::model_print::print_model(&report);
         eprintln!(
             "wrote {} ({} joint origin(s) corrected)",
             a.out.display(),
@@ -339,7 +364,11 @@ pub fn print_summary(chain: &Chain, cal: &Calibration, rep: &CalibrationReport) 
         for f in &id.fixed {
             println!("  fixed {}", f.reason);
         }
-        for f in &id.fixed_after_fit {
+        for f in id
+            .fixed_after_fit
+            .iter()
+            .filter(|f| !id.weak.iter().any(|w| &w.name == *f))
+        {
             println!("  fixed {f}: not determined by the data at the solution (standard error too large)");
         }
         for n in &id.near_unidentifiable {

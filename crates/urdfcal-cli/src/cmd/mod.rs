@@ -6,6 +6,7 @@ pub mod compare;
 pub mod demo;
 pub mod fk;
 pub mod info;
+pub mod model_print;
 pub mod params;
 pub mod simulate;
 pub mod study;

@@ -4,7 +4,9 @@
 //! **Weak parameters** ([`WeakRule`]). After the first LM solution (see
 //! [`crate::calibrate::nonlinear`]) the standard error `s_k` of each estimated
 //! parameter is computed with the a-posteriori σ (the stated σ times the fit's
-//! residual scale; the stated σ with `sigma_fixed`). A parameter is *weak* when
+//! residual scale `s`, capped at `3 ×` the stated σ: a larger `s` says the model
+//! misfits, which fixing parameters does not cure; the stated σ with `sigma_fixed`). A
+//! parameter is *weak* when
 //!
 //! ```text
 //! s_k > factor · scale_unit,   factor = 0.5, scale = 10 mm (lengths) or 20 mrad (angles)

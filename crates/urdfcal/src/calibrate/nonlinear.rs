@@ -317,6 +317,11 @@ fn information(data: &Data<'_>, at: &Params, kept: &[usize]) -> Result<Informati
     Ok(Information::of_problem(&problem, &at.select(kept)))
 }
 
+/// The weak rule's a-posteriori σ is at most this times the stated one: a larger
+/// residual scale says the model misfits (another frame, a wrong chain), which more
+/// fixed parameters would not cure.
+const WEAK_MAX_SCALE: f64 = 3.0;
+
 /// Iterations of the first LM fit before the solution check (the rest of
 /// [`NonlinearOptions::max_iterations`] continues it when the check fixes nothing).
 const FIRST_FIT_ITERATIONS: usize = 30;
@@ -346,13 +351,14 @@ fn run_lm(
     let (mut params, mut rep) = lm_fit(data, &out.nominal, &kept, nl, first_cap)?;
     let mut legs = vec![leg("first", &rep)];
     let mut refit = None;
-    // The a-posteriori σ of the first fit, for the weak rule (1: σ trusted or unknown).
+    // The a-posteriori σ of the first fit, for the weak rule (1: σ trusted or unknown;
+    // at most WEAK_MAX_SCALE times the stated σ, see crate::calibrate::model).
     let dof = rep.rows.saturating_sub(rep.rank);
     let first_scale = (2.0 * rep.cost / dof as f64).sqrt();
     let sigma_scale = if sigma_fixed || dof == 0 || !first_scale.is_finite() {
         1.0
     } else {
-        first_scale
+        first_scale.min(WEAK_MAX_SCALE)
     };
     let check = check_solution(
         data,

@@ -8,7 +8,8 @@
 //! base + tool  ⊂  + offsets  ⊂  + positions  ⊂  + orientations
 //! ```
 //!
-//! each with its weak parameters fixed and kept ([`crate::calibrate::model`]; with
+//! each with its weak parameters fixed and kept (the kept variant is not refitted when
+//! no fold's fit fixed a weak parameter: it is the same model) ([`crate::calibrate::model`]; with
 //! priors weak parameters are always kept, so there is one variant). `--fix` and
 //! `--free` apply to every model.
 //!
@@ -157,8 +158,21 @@ pub fn cross_validate(
         })
         .collect();
     let with_priors = opts.nonlinear.priors.is_some();
-    let mut candidates = Vec::new();
+    let mut candidates: Vec<CvCandidate> = Vec::new();
+    // Whether the last weak-fixed model fixed a weak parameter on some fold: if not, its
+    // weak-kept twin fits the same models (and is not fitted again).
+    let mut last_fixed_weak = true;
     for (groups, keep_weak) in family(&opts.nonlinear.groups, with_priors) {
+        if keep_weak && !last_fixed_weak {
+            if let Some(prev) = candidates.last() {
+                let mut twin = prev.clone();
+                twin.name = name_of(&groups, true, false);
+                twin.keep_weak = true;
+                candidates.push(twin);
+                continue;
+            }
+        }
+        last_fixed_weak = keep_weak;
         let mut o = opts.clone();
         o.nonlinear.groups = groups.clone();
         o.nonlinear.weak.keep = keep_weak;
@@ -176,6 +190,7 @@ pub fn cross_validate(
                         })
                         .sum::<f64>();
                     per_fold.push(cal.estimated.len());
+                    last_fixed_weak |= cal.weak.iter().any(|w| w.fixed);
                 }
                 Err(e) => {
                     error = Some(e.to_string());
