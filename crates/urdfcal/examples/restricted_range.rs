@@ -49,6 +49,19 @@ fn main() {
             h.rms_vs_truth * 1e3,
             h.mean_vs_truth * 1e3
         );
+        if std::env::var_os("DEBUG").is_some() {
+            let lm = cal.lm.as_ref().unwrap();
+            println!(
+                "    lm {:?} legs {:?} rank {} refit {:?}",
+                lm.termination,
+                lm.legs
+                    .iter()
+                    .map(|l| (l.role.clone(), l.iterations, l.termination))
+                    .collect::<Vec<_>>(),
+                lm.rank,
+                lm.refit.as_ref().map(|r| (&r.poorly_determined, &r.weak))
+            );
+        }
         for w in &cal.weak {
             println!(
                 "    weak {}: std error {:.3} (threshold {:.3}) {}",

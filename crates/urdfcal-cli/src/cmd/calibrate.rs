@@ -66,28 +66,9 @@ pub struct EstimateArgs {
     /// ekf: passes over the poses (1 = the plain EKF; more re-linearise).
     #[arg(long, default_value_t = 1)]
     pub ekf_passes: usize,
-    /// lm: keep weakly determined parameters (standard error above 0.5 × 10 mm or
-    /// 0.5 × 20 mrad) instead of fixing them at nominal.
-    #[arg(long)]
-    pub keep_weak: bool,
-    /// lm, ekf: parameters never to estimate: names as `urdfcal info` lists them, globs
-    /// with * and ? (e.g. left_w2.dphi.*,tool.z).
-    #[arg(long, value_name = "NAMES")]
-    pub fix: Option<String>,
-    /// lm, ekf: parameters to estimate whatever --params says, never fixed as weak
-    /// (names or globs as for --fix).
-    #[arg(long, value_name = "NAMES")]
-    pub free: Option<String>,
-    /// lm, ekf: Gaussian priors on the parameters around nominal, per group
-    /// (positions, orientations, offsets, base, tool) with a unit (mm, m, mrad, rad,
-    /// deg): the fit is then a maximum a posteriori estimate, e.g.
-    /// positions=5mm,orientations=10mrad,base=20mm,base=20mrad.
-    #[arg(long, value_name = "SPEC")]
-    pub prior: Option<String>,
-    /// lm, ekf: choose the model by K-fold cross-validation (cv = 5 folds, seeded) over
-    /// nested --params groups, weak parameters fixed or kept: cv or cv:K.
-    #[arg(long, value_name = "cv[:K]")]
-    pub select: Option<String>,
+    /// lm, ekf: model selection (--keep-weak, --fix, --free, --prior, --select).
+    #[command(flatten)]
+    pub model: Box<crate::cmd::model_print::ModelArgs>,
 }
 
 impl EstimateArgs {
@@ -147,7 +128,7 @@ impl EstimateArgs {
         nl.use_sweeps = !self.no_axis_priors;
         nl.ekf.passes = self.ekf_passes;
         nl.ekf.preset = self.ekf_preset;
-        crate::cmd::model_print::apply_model_args(self, nl)?;
+        crate::cmd::model_print::apply_model_args(&self.model, nl)?;
         Ok(opts)
     }
 }

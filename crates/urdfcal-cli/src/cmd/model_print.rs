@@ -1,11 +1,37 @@
 //! The model-selection options of `calibrate` (`--keep-weak`, `--fix`, `--free`,
 //! `--prior`, `--select`) and what they print.
 
-use super::calibrate::EstimateArgs;
 use crate::common::{CliError, CliResult};
 use urdfcal::calibrate::report::CalibrationReport;
 use urdfcal::calibrate::{CvOptions, GroupPriors, NonlinearOptions};
 use urdfcal::params::Unit;
+
+/// The model-selection flags of the estimation options.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ModelArgs {
+    /// lm: keep weakly determined parameters (standard error above 0.5 × 10 mm or
+    /// 0.5 × 20 mrad) instead of fixing them at nominal.
+    #[arg(long)]
+    pub keep_weak: bool,
+    /// lm, ekf: parameters never to estimate: names as `urdfcal info` lists them, globs
+    /// with * and ? (e.g. left_w2.dphi.*,tool.z).
+    #[arg(long, value_name = "NAMES")]
+    pub fix: Option<String>,
+    /// lm, ekf: parameters to estimate whatever --params says, never fixed as weak
+    /// (names or globs as for --fix).
+    #[arg(long, value_name = "NAMES")]
+    pub free: Option<String>,
+    /// lm, ekf: Gaussian priors on the parameters around nominal, per group
+    /// (positions, orientations, offsets, base, tool) with a unit (mm, m, mrad, rad,
+    /// deg): the fit is then a maximum a posteriori estimate, e.g.
+    /// positions=5mm,orientations=10mrad,base=20mm,base=20mrad.
+    #[arg(long, value_name = "SPEC")]
+    pub prior: Option<String>,
+    /// lm, ekf: choose the model by K-fold cross-validation (cv = 5 folds, seeded) over
+    /// nested --params groups, weak parameters fixed or kept: cv or cv:K.
+    #[arg(long, value_name = "cv[:K]")]
+    pub select: Option<String>,
+}
 
 fn names(list: &Option<String>) -> Vec<String> {
     list.as_deref()
@@ -18,7 +44,7 @@ fn names(list: &Option<String>) -> Vec<String> {
 
 /// Puts the model-selection flags into `nl` (the names are checked against the chain
 /// by the library, which names the flag).
-pub fn apply_model_args(a: &EstimateArgs, nl: &mut NonlinearOptions) -> CliResult {
+pub fn apply_model_args(a: &ModelArgs, nl: &mut NonlinearOptions) -> CliResult {
     nl.weak.keep = a.keep_weak;
     nl.fix = names(&a.fix);
     nl.free = names(&a.free);

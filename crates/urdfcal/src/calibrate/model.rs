@@ -154,11 +154,13 @@ impl FromStr for GroupPriors {
                 .parse()
                 .map_err(|e: crate::params::ParseGroupError| ParsePriorError(e.to_string()))?;
             let v = v.trim();
-            let split = v.find(|c: char| c.is_ascii_alphabetic()).ok_or_else(|| {
-                ParsePriorError(format!(
+            // The unit is the trailing run of letters ("1e-3m": number "1e-3", unit "m").
+            let split = v.trim_end_matches(|c: char| c.is_ascii_alphabetic()).len();
+            if split == v.len() {
+                return Err(ParsePriorError(format!(
                     "'{item}': the value needs a unit (m, mm, rad, mrad, deg)"
-                ))
-            })?;
+                )));
+            }
             let (num, unit) = v.split_at(split);
             let x: f64 = num.trim().parse().map_err(|_| {
                 ParsePriorError(format!("'{item}': '{}' is not a number", num.trim()))

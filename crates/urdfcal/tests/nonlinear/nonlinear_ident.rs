@@ -7,7 +7,7 @@ use urdfcal::calibrate::{CalibError, Selection};
 use urdfcal::model::Chain;
 use urdfcal::params::identifiability::FixReason;
 use urdfcal::params::scheme::paper_scheme;
-use urdfcal::params::{fix_order, fix_priority, SelectError};
+use urdfcal::params::{fix_order, fix_priority};
 use urdfcal::params::{Group, Registry};
 use urdfcal::urdf::Urdf;
 

@@ -1,10 +1,10 @@
 //! The restricted-range scenario of issue 8 (shared by `tests/select.rs` and
-//! `examples/restricted_range.rs`): a Baxter arm (chain `base -> left_wrist`, the
-//! paper's tool point) measured on poses whose joints stay within the middle `fraction`
+//! `examples/restricted_range.rs`): a Baxter arm (chain `base -> left_wrist`) measured on poses whose joints stay within the middle `fraction`
 //! of their ranges, and validated on poses with some joint outside that band. The truth
 //! is either the paper's (Table 3 positions, Table 1 orientations: errors up to 19 mrad)
-//! or a seeded random one (every origin coordinate and orientation component off by
-//! N(0, 2 mm) and N(0, 2 mrad), the tool point by N(0, 2 mm)).
+//! with the paper's tool point, or a seeded random one (every origin coordinate and
+//! orientation component off by N(0, 2 mm) and N(0, 2 mrad); a probe at (50, 40, 120) mm
+//! in the wrist frame, off by N(0, 2 mm)).
 #![allow(dead_code)]
 
 use urdfcal::calibrate::{calibrate, CalibrateOptions, Calibration, CvOptions, Method};
@@ -35,7 +35,7 @@ pub fn scenario(n: usize, fraction: f64, sigma_m: f64, seed: u64, paper: bool) -
             &Urdf::baxter(),
             "base",
             urdfcal::sim::paper::TIP,
-            urdfcal::sim::paper::tool_m(),
+            nalgebra::Vector3::new(0.05, 0.04, 0.12),
             2e-3,
             2e-3,
             seed,
@@ -121,10 +121,10 @@ pub fn held_out(chain: &Chain, cal: &Calibration, v: &PoseSet) -> HeldOut {
     let kin = chain.kinematics(cal.params.as_slice());
     let truth = v.truth().expect("simulated truth");
     let (mut m2, mut t2, mut t1) = (0.0, 0.0, 0.0);
-    for i in 0..v.len() {
+    for (i, t) in truth.iter().enumerate() {
         let p = kin.tool_position(v.joints(i));
         m2 += (p - v.measured()[i]).norm_squared();
-        let e = (p - truth[i]).norm();
+        let e = (p - t).norm();
         t2 += e * e;
         t1 += e;
     }
