@@ -26,5 +26,7 @@ mod compare;
 mod lm;
 #[path = "cli_full/robust.rs"]
 mod robust;
+#[path = "cli_full/select.rs"]
+mod select;
 #[path = "cli_full/study.rs"]
 mod study;
