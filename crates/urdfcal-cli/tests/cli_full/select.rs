@@ -3,7 +3,6 @@
 
 use crate::common::*;
 use crate::fixture::Sim;
-use crate::helpers::*;
 use predicates::str::contains;
 use serde_json::Value;
 
