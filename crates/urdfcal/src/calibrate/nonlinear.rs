@@ -19,7 +19,9 @@
 //! errors, the rest, and the base frame last (rotation, then translation), so the
 //! whole tracker frame stays in the base estimate). The report is
 //! kept in [`crate::calibrate::Calibration::identifiability`]. Poses that reach a lower
-//! rank than the model allows are an error ([`crate::params::SelectError::InsufficientPoses`]).
+//! rank than the model allows are fitted in part: what they cannot see is fixed the same
+//! way and [`crate::params::Selection::unseen`] carries the warning; only data that
+//! determine nothing are an error ([`crate::params::SelectError::InsufficientPoses`]).
 //!
 //! **Solution check.** The analysis is linear, at nominal; some degeneracies show only
 //! at the solution (the paper's true tool point lies on w2's axis, which makes w2's tilt
@@ -27,8 +29,19 @@
 //! if LM found its Jacobian rank-deficient the analysis is repeated there, and any
 //! parameter whose standard error exceeds [`NonlinearOptions::max_std_m`] /
 //! [`NonlinearOptions::max_std_rad`] (0.1 m / 0.1 rad: the data do not determine it)
-//! is fixed, one at a time in the same order; the fit is then repeated once from nominal
-//! without them ([`LmSummary::refit`] says which and why).
+//! is fixed, one at a time in the same order, and so are the weak parameters (standard
+//! error with the a-posteriori σ above 0.5 × 10 mm / 20 mrad, unless
+//! [`crate::calibrate::WeakRule::keep`]; the rule is stated in [`crate::calibrate::model`]);
+//! the fit is then repeated once from nominal without them ([`LmSummary::refit`] says
+//! which and why; [`crate::calibrate::Calibration::weak`] lists the weak ones).
+//!
+//! **Priors** ([`NonlinearOptions::priors`]): one more measurement kind,
+//! [`crate::problem::ParamPriors`], so LM's solution is the maximum a posteriori
+//! estimate; the statistical EKF takes the prior σ as `P0`. Parameters with a prior
+//! enter the identifiability analysis with their prior rows (so they are never fixed
+//! there) and are exempt from the weak rule. `--fix` / `--free` change the candidates
+//! ([`NonlinearOptions::fix`], [`NonlinearOptions::free`]); `--select cv` chooses the
+//! groups first ([`crate::calibrate::select`]).
 //!
 //! **Axis priors** (LM with sweeps, [`NonlinearOptions::use_sweeps`]): each swept joint's
 //! measured direction enters as two whitened rows ([`crate::problem::axis_prior`]), so one estimate uses
