@@ -211,20 +211,18 @@ fn params_groups_are_checked_and_select_what_is_estimated() {
 }
 
 #[test]
-fn too_few_poses_fit_what_they_see_and_say_how_many_are_needed() {
+fn too_few_poses_say_how_many_are_needed() {
     let sim = Sim::new(&TABLE1);
     head(&sim, "identify.csv", 5, "five.csv");
     head(&sim, "identify.csv", 6, "six.csv");
     let five = sim.s("five.csv");
     // Default groups: 45 candidates, 31 independent combinations (45 − 7 along-axis
-    // coordinates − 7 turns about the axes), 3 equations per pose: 11 poses. Five poses
-    // see 15 of them: those are fitted, the rest fixed, with a warning.
+    // coordinates − 7 turns about the axes), 3 equations per pose: 11 poses.
     for method in ["lm", "ekf"] {
         calibrate_fails(&sim, &["--method", method, "--poses", &five])
-            .success()
-            .stderr(contains("warning: "))
-            .stderr(contains("five.csv: 5 poses determine only 15 of the 31"))
-            .stderr(contains("fixed at nominal and the rest is fitted"))
+            .code(2)
+            .stderr(contains("five.csv: 5 poses (15 equations)"))
+            .stderr(contains("31 independent combinations"))
             .stderr(contains("at least 11"));
     }
     // The 17 positions: 6 poses.
@@ -239,7 +237,7 @@ fn too_few_poses_fit_what_they_see_and_say_how_many_are_needed() {
             &five,
         ],
     )
-    .success()
+    .code(2)
     .stderr(contains("at least 6"));
     calibrate(
         &sim,

@@ -17,8 +17,8 @@ fn names(v: &Value) -> Vec<String> {
 #[test]
 fn weak_parameters_are_fixed_and_listed_unless_kept() {
     let sim = Sim::new(&TABLE1);
-    head(&sim, "identify.csv", 10, "ten.csv");
-    let (rep, out) = calibrate(&sim, "ten.csv", None, &["--method", "lm"], "weak");
+    head(&sim, "identify.csv", 11, "eleven.csv");
+    let (rep, out) = calibrate(&sim, "eleven.csv", None, &["--method", "lm"], "weak");
     let weak = rep["identifiability"]["weak"].as_array().unwrap();
     assert!(!weak.is_empty(), "{out}");
     for w in weak {
@@ -35,7 +35,7 @@ fn weak_parameters_are_fixed_and_listed_unless_kept() {
     assert!(out.contains("(--keep-weak to estimate them)"));
     let (kept, out) = calibrate(
         &sim,
-        "ten.csv",
+        "eleven.csv",
         None,
         &["--method", "lm", "--keep-weak"],
         "kept",

@@ -188,6 +188,7 @@ pub(super) fn select_on_data(
         file: poses.file.clone(),
         poses: n,
         priors: priors.n_blocks(),
+        param_priors: params.n_blocks(),
     };
     Ok(select(
         chain,

@@ -10,8 +10,10 @@
 //! these parameter groups. If the data reach a lower rank, the poses are too few or do
 //! not move the joints enough (single-joint sweeps, a restricted range): the parameters
 //! in the span of the others are fixed as for a structural dependency, the rest is
-//! fitted, and [`Selection::unseen`] says so (a warning). Only data that determine
-//! nothing at all (rank 0) are an error ([`SelectError::InsufficientPoses`]).
+//! fitted, and [`Selection::unseen`] says so (a warning). Data that leave no redundancy
+//! for what they see (no more equations than the rank they reach: too few poses, whose
+//! exact fit says nothing about the noise or the model) or that determine nothing
+//! (rank 0) are an error ([`SelectError::InsufficientPoses`]).
 //!
 //! **Large data sets.** Beyond [`ANALYSIS_MAX_POSES`] poses the analysis may run on that
 //! many evenly spaced poses (and every prior) when they reach the structural rank,
@@ -34,7 +36,9 @@ pub const ANALYSIS_MAX_POSES: usize = 3000;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SelectError {
-    /// The data determine none of the candidate parameters (rank 0).
+    /// The data reach a lower rank than the model allows and leave no redundancy (no
+    /// more equations than the rank they reach, e.g. too few poses), or determine
+    /// nothing at all.
     #[error(
         "{file}: {poses} poses ({rows} equations) determine only {rank} of the \
          {structural_rank} independent combinations the model allows for the \
@@ -71,6 +75,8 @@ pub struct DataSize {
     pub poses: usize,
     /// Axis priors (2 rows each).
     pub priors: usize,
+    /// Parameter priors (1 row each).
+    pub param_priors: usize,
 }
 
 /// The outcome of the analysis.
@@ -163,7 +169,8 @@ pub fn select(
         .saturating_sub(2 * data.priors)
         .div_ceil(3)
         .max(1);
-    if rank == 0 {
+    let rows = 3 * data.poses + 2 * data.priors + data.param_priors;
+    if rank == 0 || (rank < structural_rank && rows <= rank) {
         return Err(SelectError::InsufficientPoses {
             file: data.file.clone(),
             poses: data.poses,

@@ -7,7 +7,7 @@ use urdfcal::calibrate::{CalibError, Selection};
 use urdfcal::model::Chain;
 use urdfcal::params::identifiability::FixReason;
 use urdfcal::params::scheme::paper_scheme;
-use urdfcal::params::{fix_order, fix_priority};
+use urdfcal::params::{fix_order, fix_priority, SelectError};
 use urdfcal::params::{Group, Registry};
 use urdfcal::urdf::Urdf;
 
@@ -134,7 +134,7 @@ fn joint_offset_is_confounded_with_the_rotation_about_its_axis() {
 }
 
 #[test]
-fn too_few_poses_fix_what_they_cannot_see_and_fit_the_rest() {
+fn too_few_poses_is_an_error_that_names_the_rank() {
     let chain = Chain::baxter_left_arm();
     let groups = [
         Group::Positions,
@@ -142,51 +142,110 @@ fn too_few_poses_fix_what_they_cannot_see_and_fit_the_rest() {
         Group::Offsets,
         Group::Tool,
     ];
-    let sel = analysis(&chain, v3(0.03, 0.04, 0.1), &groups, 5).unwrap();
-    let u = sel.unseen.as_ref().expect("the rank deficit is reported");
-    assert_eq!((u.poses, u.structural_rank), (5, 31));
-    assert_eq!(u.rank, sel.report.rank);
-    assert!(u.rank <= 15, "{}", u.rank);
-    assert!(u.need >= 11);
-    // Exactly the rank is kept; the rest is fixed.
-    assert_eq!(sel.kept.len(), u.rank);
-    assert_eq!(sel.kept.len() + sel.fixed.len(), 52);
-    let msg = u.message();
+    let err = analysis(&chain, v3(0.03, 0.04, 0.1), &groups, 5).unwrap_err();
+    match &err {
+        CalibError::Select(SelectError::InsufficientPoses {
+            poses,
+            rows,
+            rank,
+            structural_rank,
+            candidates,
+            need,
+            ..
+        }) => {
+            assert_eq!((*poses, *rows, *candidates), (5, 15, 52));
+            assert!(*rank <= 15, "{rank}");
+            assert_eq!(*structural_rank, 31);
+            assert!(*need >= 11);
+        }
+        e => panic!("{e}"),
+    }
+    let msg = err.to_string();
     assert!(
-        msg.contains("5 poses") && msg.contains("fixed at nominal") && msg.contains("at least"),
+        msg.contains("5 poses") && msg.contains("measure more poses"),
         "{msg}"
     );
-    // calibrate fits what the data see: the parameters it estimates come from the
-    // kept set and reproduce the noise-free poses.
+    // calibrate refuses the same data.
     let nominal = chain.nominal_params(v3(0.03, 0.04, 0.1));
-    let mut truth = nominal.clone();
-    let t = truth.tool() + v3(0.002, -0.001, 0.003);
-    truth.set_tool(&t);
     let s = sim(
-        robot_with_truth(&Urdf::baxter(), chain.clone(), nominal.clone(), truth),
-        0.0,
+        robot_with_truth(&Urdf::baxter(), chain.clone(), nominal.clone(), nominal),
+        1e-3,
         5,
         1,
     );
+    let mut o = lm_options(&groups, false);
+    assert!(matches!(
+        urdfcal::calibrate::calibrate(&chain, &s.robot.nominal_params, Some(&s.identify), None, &o),
+        Err(CalibError::Select(SelectError::InsufficientPoses { .. }))
+    ));
+    o.method = urdfcal::calibrate::Method::Ekf;
+    assert!(matches!(
+        urdfcal::calibrate::calibrate(&chain, &s.robot.nominal_params, Some(&s.identify), None, &o),
+        Err(CalibError::Select(SelectError::InsufficientPoses { .. }))
+    ));
+}
+
+/// Single-joint sweeps from the zero pose (three joints, twelve poses each, 36 in
+/// all, as issue 8 met them): more equations than the rank they reach, but a lower rank than
+/// the model allows. What they cannot see is fixed and listed, the rest fitted: the
+/// noise-free poses are reproduced to 1e-9.
+#[test]
+fn sweep_poses_fix_what_they_cannot_see_and_fit_the_rest() {
+    let chain = Chain::baxter_left_arm();
+    let nominal = chain.nominal_params(v3(0.03, 0.04, 0.1));
+    let mut truth = nominal.clone();
+    for j in 0..chain.dof() {
+        let t = truth.origin(j) + v3(0.002, -0.001, 0.0015);
+        truth.set_origin(j, &t);
+    }
+    let t = truth.tool() + v3(0.002, -0.001, 0.003);
+    truth.set_tool(&t);
+    let kin = chain.kinematics(truth.as_slice());
+    let dof = chain.dof();
+    let mut q = Vec::new();
+    let mut measured = Vec::new();
+    // The first three joints swept, twelve steps each; the wrist never moves.
+    for j in 0..3 {
+        for k in 0..12 {
+            let mut v = vec![0.0; dof];
+            v[j] = -0.6 + 0.1 * k as f64;
+            measured.push(kin.tool_position(&v));
+            q.extend_from_slice(&v);
+        }
+    }
+    let mut poses = urdfcal::data::PoseSet::unmeasured(
+        "sweeps.csv",
+        chain.joint_names().iter().map(|s| s.to_string()).collect(),
+        q,
+    );
+    poses.measured_mut().copy_from_slice(&measured);
+    let groups = [Group::Positions, Group::Orientations, Group::Tool];
     for method in [
         urdfcal::calibrate::Method::Lm,
         urdfcal::calibrate::Method::Ekf,
     ] {
         let mut o = lm_options(&groups, false);
         o.method = method;
-        let cal = urdfcal::calibrate::calibrate(&chain, &nominal, Some(&s.identify), None, &o)
+        let cal = urdfcal::calibrate::calibrate(&chain, &nominal, Some(&poses), None, &o)
             .unwrap_or_else(|e| panic!("{method}: {e}"));
         let sel = cal.identifiability.as_ref().unwrap();
-        assert!(sel.unseen.is_some(), "{method}");
-        assert!(!cal.estimated.is_empty());
+        let u = sel.unseen.as_ref().expect("the rank deficit is reported");
+        assert_eq!(u.structural_rank, 31);
+        assert!(u.rank < 31 && u.rank > 0, "{}", u.rank);
+        assert_eq!(sel.kept.len(), u.rank);
+        assert!(
+            u.message().contains("36 poses determine only"),
+            "{}",
+            u.message()
+        );
         assert!(
             cal.estimated.iter().all(|i| sel.kept.contains(i)),
             "{method}"
         );
         if method == urdfcal::calibrate::Method::Lm {
-            let kin = chain.kinematics(cal.params.as_slice());
-            for i in 0..s.identify.len() {
-                let e = (kin.tool_position(s.identify.joints(i)) - s.identify.measured()[i]).norm();
+            let fit = chain.kinematics(cal.params.as_slice());
+            for i in 0..poses.len() {
+                let e = (fit.tool_position(poses.joints(i)) - poses.measured()[i]).norm();
                 assert!(e < 1e-9, "pose {i}: {e:e}");
             }
         }
