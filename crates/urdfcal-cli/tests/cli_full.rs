@@ -30,5 +30,7 @@ mod lm;
 mod refuse;
 #[path = "cli_full/robust.rs"]
 mod robust;
+#[path = "cli_full/select.rs"]
+mod select;
 #[path = "cli_full/study.rs"]
 mod study;

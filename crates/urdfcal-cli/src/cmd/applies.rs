@@ -22,7 +22,8 @@ impl EstimateArgs {
     /// that do.
     pub fn check_applies(&self, method: Method) -> CliResult {
         use Method::*;
-        let given: [(&str, bool, &[Method]); 10] = [
+        let m = &self.model;
+        let given: [(&str, bool, &[Method]); 15] = [
             (
                 "--kf-preset",
                 self.kf_preset != KfPreset::Statistical,
@@ -41,6 +42,11 @@ impl EstimateArgs {
                 &[Ekf],
             ),
             ("--ekf-passes", self.ekf_passes != 1, &[Ekf]),
+            ("--keep-weak", m.keep_weak, &[Lm]),
+            ("--fix", m.fix.is_some(), &[Lm, Ekf]),
+            ("--free", m.free.is_some(), &[Lm, Ekf]),
+            ("--prior", m.prior.is_some(), &[Lm, Ekf]),
+            ("--select", m.select.is_some(), &[Lm, Ekf]),
         ];
         let plane = (
             "--plane-fit",

@@ -68,6 +68,9 @@ pub struct EstimateArgs {
     /// ekf: passes over the poses (1 = the plain EKF; more re-linearise).
     #[arg(long, default_value_t = 1)]
     pub ekf_passes: usize,
+    /// lm, ekf: model selection (--keep-weak, --fix, --free, --prior, --select).
+    #[command(flatten)]
+    pub model: Box<crate::cmd::model_print::ModelArgs>,
 }
 
 impl EstimateArgs {
@@ -138,6 +141,7 @@ impl EstimateArgs {
         nl.use_sweeps = !self.no_axis_priors;
         nl.ekf.passes = self.ekf_passes;
         nl.ekf.preset = self.ekf_preset;
+        crate::cmd::model_print::apply_model_args(&self.model, nl)?;
         Ok(opts)
     }
 }
@@ -316,6 +320,7 @@ pub fn run(a: Args) -> CliResult {
     // output format.
     let sweeps_file = sweeps.as_ref().map_or("", |s| s.file.as_str());
     warn_skipped(&cal.skipped_sweeps, sweeps_file);
+    crate::cmd::model_print::warn_model(&report);
     for s in &cal.sweeps {
         for w in &s.fit.warnings {
             eprintln!(
@@ -332,6 +337,7 @@ pub fn run(a: Args) -> CliResult {
         println!("{json}");
     } else {
         print_summary(chain, &cal, &report);
+        crate::cmd::model_print::print_model(&report);
         if writes {
             eprintln!(
                 "wrote {} ({} joint origin(s) corrected)",
@@ -491,7 +497,11 @@ pub fn print_summary(chain: &Chain, cal: &Calibration, rep: &CalibrationReport) 
         for f in &id.fixed {
             println!("  fixed {}", f.reason);
         }
-        for f in &id.fixed_after_fit {
+        for f in id
+            .fixed_after_fit
+            .iter()
+            .filter(|f| !id.weak.iter().any(|w| &w.name == *f))
+        {
             println!("  fixed {f}: not determined by the data at the solution (standard error too large)");
         }
         for n in &id.near_unidentifiable {

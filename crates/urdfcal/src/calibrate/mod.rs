@@ -38,11 +38,13 @@ pub mod fingerprint;
 pub mod frame;
 pub mod identify;
 mod linear;
+pub mod model;
 pub mod nonlinear;
 mod options;
 pub mod report;
 mod result;
 mod run;
+pub mod select;
 pub mod study;
 pub mod verdict;
 
@@ -50,8 +52,10 @@ pub use crate::axis::{JointAxis, SweepFit};
 pub use crate::params::Selection;
 pub use error::CalibError;
 pub use identify::{axis_priors, identifiability};
+pub use model::{CvOptions, GroupPrior, GroupPriors, WeakRule};
 pub use options::{
     CalibrateOptions, EkfConfig, EkfPreset, KfConfig, KfPreset, Method, NonlinearOptions,
 };
-pub use result::{Calibration, DownweightedPose, EkfSummary, LmLeg, LmSummary, Refit};
+pub use result::{Calibration, DownweightedPose, EkfSummary, LmLeg, LmSummary, Refit, WeakParam};
 pub use run::calibrate;
+pub use select::{CvCandidate, ModelSelection};

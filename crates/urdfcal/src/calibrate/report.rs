@@ -7,8 +7,10 @@
 
 use super::fingerprint::Fingerprints;
 use super::frame::FrameCheck;
+use super::model::GroupPriors;
 use super::options::KfConfig;
-use super::result::{Calibration, EkfSummary, LmSummary};
+use super::result::{Calibration, EkfSummary, LmSummary, WeakParam};
+use super::select::ModelSelection;
 use super::verdict::Usability;
 use crate::axis::{AxisWarning, JointAxis};
 use crate::data::PoseSet;
@@ -131,6 +133,14 @@ pub struct IdentSummary {
     pub near_unidentifiable: Vec<String>,
     /// Parameters fixed after the fit because the data left them undetermined.
     pub fixed_after_fit: Vec<String>,
+    /// Weakly determined parameters of the first solution (`lm`), fixed or kept
+    /// ([`crate::calibrate::model`]).
+    #[serde(default)]
+    pub weak: Vec<WeakParam>,
+    /// Set when the data reach a lower rank than the model allows: the warning (the
+    /// parameters they cannot see are in `fixed`).
+    #[serde(default)]
+    pub unseen: Option<String>,
 }
 
 /// Everything `calibrate` reports.
@@ -211,6 +221,12 @@ pub struct CalibrationReport {
     /// The file name the calibrated URDF was written to, when one was written.
     #[serde(default)]
     pub out_file: Option<String>,
+    /// The priors when the fit is a maximum a posteriori estimate (`--prior`).
+    #[serde(default)]
+    pub priors: Option<GroupPriors>,
+    /// The cross-validated model choice (`--select cv`).
+    #[serde(default)]
+    pub model_selection: Option<ModelSelection>,
 }
 
 impl CalibrationReport {
@@ -341,6 +357,8 @@ impl CalibrationReport {
                 .and_then(|l| l.refit.as_ref())
                 .map(|r| r.fixed.iter().map(|&i| name(i)).collect())
                 .unwrap_or_default(),
+            weak: cal.weak.clone(),
+            unseen: sel.unseen.as_ref().map(|u| u.message()),
         });
         CalibrationReport {
             urdfcal_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -377,6 +395,8 @@ impl CalibrationReport {
             fingerprint: None,
             urdf_file: None,
             out_file: None,
+            priors: cal.priors.clone(),
+            model_selection: cal.model_selection.clone(),
         }
     }
 }
