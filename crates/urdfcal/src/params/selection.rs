@@ -12,8 +12,10 @@
 //! in the span of the others are fixed as for a structural dependency, the rest is
 //! fitted, and [`Selection::unseen`] says so (a warning). Data that leave no redundancy
 //! for what they see (no more equations than the rank they reach: too few poses, whose
-//! exact fit says nothing about the noise or the model) or that determine nothing
-//! (rank 0) are an error ([`SelectError::InsufficientPoses`]).
+//! exact fit says nothing about the noise or the model), or that determine less than
+//! [`MIN_SEEN_FRACTION`] (half) of the combinations the model allows (one pose measured
+//! many times, a single joint moved: too little to say anything about the rest of the
+//! robot), are an error ([`SelectError::InsufficientPoses`]).
 //!
 //! **Large data sets.** Beyond [`ANALYSIS_MAX_POSES`] poses the analysis may run on that
 //! many evenly spaced poses (and every prior) when they reach the structural rank,
@@ -31,6 +33,10 @@ use serde::Serialize;
 
 /// Poses used for the identifiability analysis at most (see the module docs).
 pub const ANALYSIS_MAX_POSES: usize = 3000;
+
+/// The smallest fraction of the structural rank the data must reach to be fitted in
+/// part (module docs).
+pub const MIN_SEEN_FRACTION: f64 = 0.5;
 
 /// Why the analysis refused the data.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -170,7 +176,8 @@ pub fn select(
         .div_ceil(3)
         .max(1);
     let rows = 3 * data.poses + 2 * data.priors + data.param_priors;
-    if rank == 0 || (rank < structural_rank && rows <= rank) {
+    let too_little = (rank as f64) < MIN_SEEN_FRACTION * structural_rank as f64;
+    if rank == 0 || (rank < structural_rank && (rows <= rank || too_little)) {
         return Err(SelectError::InsufficientPoses {
             file: data.file.clone(),
             poses: data.poses,

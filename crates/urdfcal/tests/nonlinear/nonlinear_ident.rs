@@ -204,11 +204,12 @@ fn sweep_poses_fix_what_they_cannot_see_and_fit_the_rest() {
     let dof = chain.dof();
     let mut q = Vec::new();
     let mut measured = Vec::new();
-    // The first three joints swept, twelve steps each; the wrist never moves.
-    for j in 0..3 {
-        for k in 0..12 {
+    // Single-joint sweeps of the first six joints, six steps each (36 poses); the last
+    // joint never moves. (Three joints swept reach only 15 of 31: refused, below.)
+    for j in 0..6 {
+        for k in 0..6 {
             let mut v = vec![0.0; dof];
-            v[j] = -0.6 + 0.1 * k as f64;
+            v[j] = -0.6 + 0.24 * k as f64;
             measured.push(kin.tool_position(&v));
             q.extend_from_slice(&v);
         }
@@ -249,6 +250,58 @@ fn sweep_poses_fix_what_they_cannot_see_and_fit_the_rest() {
                 assert!(e < 1e-9, "pose {i}: {e:e}");
             }
         }
+    }
+}
+
+/// Sweeps of three joints only determine 15 of the 31 combinations: less than half of
+/// what the model allows ([`urdfcal::params::selection::MIN_SEEN_FRACTION`]) is refused,
+/// naming the file and what to measure.
+#[test]
+fn sweeps_of_three_joints_see_too_little_and_are_refused() {
+    let chain = Chain::baxter_left_arm();
+    let nominal = chain.nominal_params(v3(0.03, 0.04, 0.1));
+    let mut truth = nominal.clone();
+    for j in 0..chain.dof() {
+        let t = truth.origin(j) + v3(0.002, -0.001, 0.0015);
+        truth.set_origin(j, &t);
+    }
+    let t = truth.tool() + v3(0.002, -0.001, 0.003);
+    truth.set_tool(&t);
+    let kin = chain.kinematics(truth.as_slice());
+    let dof = chain.dof();
+    let mut q = Vec::new();
+    let mut measured = Vec::new();
+    // Single-joint sweeps of the first six joints, six steps each (36 poses); the last
+    // joint never moves. (Three joints swept reach only 15 of 31: refused, below.)
+    for j in 0..3 {
+        for k in 0..12 {
+            let mut v = vec![0.0; dof];
+            v[j] = -0.6 + 0.1 * k as f64;
+            measured.push(kin.tool_position(&v));
+            q.extend_from_slice(&v);
+        }
+    }
+    let mut poses = urdfcal::data::PoseSet::unmeasured(
+        "sweeps.csv",
+        chain.joint_names().iter().map(|s| s.to_string()).collect(),
+        q,
+    );
+    poses.measured_mut().copy_from_slice(&measured);
+    let groups = [Group::Positions, Group::Orientations, Group::Tool];
+    for method in [
+        urdfcal::calibrate::Method::Lm,
+        urdfcal::calibrate::Method::Ekf,
+    ] {
+        let mut o = lm_options(&groups, false);
+        o.method = method;
+        let e = urdfcal::calibrate::calibrate(&chain, &nominal, Some(&poses), None, &o)
+            .expect_err("refused")
+            .to_string();
+        assert!(
+            e.contains("sweeps.csv: 36 poses") && e.contains("determine only 15 of the 31"),
+            "{method}: {e}"
+        );
+        assert!(e.contains("measure more poses"), "{e}");
     }
 }
 
