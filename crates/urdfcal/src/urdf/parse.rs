@@ -464,9 +464,13 @@ impl Cx<'_> {
         };
         let (xyz, r) = self.numbers::<3>(node, "xyz", el, None)?;
         let v = Vector3::from(xyz);
-        let norm = v.norm();
+        // Scaled first: the norm of components near f64::MAX overflows to infinity
+        // (and v / inf is the zero vector).
+        let largest = v.amax();
+        let unit = if largest > 0.0 { v / largest } else { v };
+        let norm = unit.norm() * largest;
         if norm >= MIN_AXIS_NORM {
-            return Ok(Unit::new_unchecked(v / norm));
+            return Ok(Unit::new_normalize(unit));
         }
         if matches!(kind, JointKind::Fixed | JointKind::Floating) {
             return Ok(Vector3::x_axis());

@@ -1,0 +1,94 @@
+//! Fuzzing of every reader on stable Rust, inside `cargo test` (`cargo fuzz` needs a
+//! nightly toolchain): a seeded mutation fuzzer over the committed corpus in
+//! `tests/fuzz_corpus/<target>/` (see `fuzz/engine.rs` for the settings), the property
+//! tests of `apply` (no corrections: the file byte for byte; corrections: the FK they
+//! promise) on the corpus and on random valid URDF trees, and the regression tests of
+//! what the fuzzer found.
+//!
+//! `URDFCAL_FUZZ_SECS=30 cargo test --release -p urdfcal --test fuzz -- --nocapture`
+//! prints, per target, the seed, inputs tried and executions per second.
+
+#[path = "common/mod.rs"]
+mod common;
+#[path = "fuzz/engine.rs"]
+mod engine;
+#[path = "fuzz/mutate.rs"]
+mod mutate;
+#[path = "fuzz/regressions.rs"]
+mod regressions;
+#[path = "fuzz/targets.rs"]
+mod targets;
+
+use engine::{corpus, Verdict};
+
+#[test]
+fn fuzz_urdf() {
+    engine::run(&targets::URDF);
+}
+
+#[test]
+fn fuzz_poses() {
+    engine::run(&targets::POSES);
+}
+
+#[test]
+fn fuzz_sweeps() {
+    engine::run(&targets::SWEEPS);
+}
+
+#[test]
+fn fuzz_corrections() {
+    engine::run(&targets::CORRECTIONS);
+}
+
+#[test]
+fn fuzz_report() {
+    engine::run(&targets::REPORT);
+}
+
+/// Every corpus file is a valid input that its reader accepts: the fuzzer starts from
+/// real files, not from noise.
+#[test]
+fn corpus_files_are_accepted() {
+    for t in [
+        &targets::URDF,
+        &targets::POSES,
+        &targets::SWEEPS,
+        &targets::CORRECTIONS,
+        &targets::REPORT,
+    ] {
+        for (name, bytes) in corpus(t.name) {
+            let v = (t.check)(&bytes);
+            assert!(
+                matches!(v, Ok(Verdict::Accepted)),
+                "{}/{name}: {v:?}",
+                t.name
+            );
+        }
+    }
+}
+
+#[test]
+fn replay_urdf() {
+    engine::replay(&targets::URDF);
+}
+
+#[test]
+fn replay_poses() {
+    engine::replay(&targets::POSES);
+}
+
+#[test]
+fn replay_sweeps() {
+    engine::replay(&targets::SWEEPS);
+}
+
+#[test]
+fn replay_corrections() {
+    engine::replay(&targets::CORRECTIONS);
+}
+
+#[test]
+fn replay_report() {
+    engine::replay(&targets::REPORT);
+}

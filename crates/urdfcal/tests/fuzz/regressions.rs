@@ -1,0 +1,38 @@
+//! What the fuzzer found, each as a named test with its minimised input.
+
+use urdfcal::urdf::Urdf;
+
+fn one_joint(axis: &str) -> String {
+    format!(
+        r#"<robot name="r"><link name="a"/><link name="b"/>
+<joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+<axis xyz="{axis}"/><limit lower="-1" upper="1"/></joint></robot>"#
+    )
+}
+
+/// `<axis xyz="1e308 1e308 1e308"/>`: the norm overflowed to infinity and the axis
+/// became (0, 0, 0), accepted as a unit vector (fixed in `urdf/parse.rs`, `Cx::axis`).
+#[test]
+fn regression_axis_near_f64_max_is_normalised() {
+    for (xyz, want) in [
+        ("1e308 1e308 1e308", [1.0, 1.0, 1.0]),
+        (
+            "-1.7976931348623157e308 0 1.7976931348623157e308",
+            [-1.0, 0.0, 1.0],
+        ),
+        ("0 0 -1e300", [0.0, 0.0, -1.0]),
+        ("3e-6 4e-6 0", [3.0, 4.0, 0.0]),
+    ] {
+        let u = Urdf::parse(&one_joint(xyz), "t.urdf").unwrap();
+        let axis = u.joints[0].axis;
+        let want = nalgebra::Vector3::from(want).normalize();
+        assert!((axis.into_inner() - want).amax() < 1e-15, "{xyz}: {axis:?}");
+    }
+    // Still refused: shorter than MIN_AXIS_NORM, subnormal, zero.
+    for xyz in ["1e-7 0 0", "1e-310 1e-310 0", "0 0 0", "-0 0 0"] {
+        let e = Urdf::parse(&one_joint(xyz), "t.urdf")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("zero length"), "{xyz}: {e}");
+    }
+}
