@@ -12,10 +12,14 @@
 mod common;
 #[path = "fuzz/engine.rs"]
 mod engine;
+#[path = "fuzz/gen_urdf.rs"]
+mod gen_urdf;
 #[path = "fuzz/mutate.rs"]
 mod mutate;
 #[path = "fuzz/regressions.rs"]
 mod regressions;
+#[path = "fuzz/roundtrip.rs"]
+mod roundtrip;
 #[path = "fuzz/targets.rs"]
 mod targets;
 

@@ -52,6 +52,8 @@ pub struct Target {
     pub check: fn(&[u8]) -> Checked,
     /// Tokens worth inserting (element names, keys, delimiters).
     pub dictionary: &'static [&'static str],
+    /// Random valid inputs, used as parents now and then besides the corpus.
+    pub generate: Option<fn(&mut ChaCha8Rng) -> Vec<u8>>,
 }
 
 /// The run's settings, from the environment.
@@ -214,11 +216,15 @@ pub fn run(t: &Target) -> Stats {
             if start.elapsed() >= budget {
                 break;
             }
-            // Mostly the corpus, sometimes an accepted mutant, as the parent.
-            let parent = if rng.random_bool(0.5) {
-                &corpus[rng.random_range(0..corpus.len())]
-            } else {
-                &pool[rng.random_range(0..pool.len())]
+            // The corpus, an accepted mutant, or a generated input, as the parent.
+            let generated = match t.generate {
+                Some(g) if rng.random_bool(0.1) => Some(g(&mut rng)),
+                _ => None,
+            };
+            let parent = match &generated {
+                Some(g) => g,
+                None if rng.random_bool(0.5) => &corpus[rng.random_range(0..corpus.len())],
+                None => &pool[rng.random_range(0..pool.len())],
             };
             let other = &corpus[rng.random_range(0..corpus.len())];
             mutate::mutate(&mut rng, parent, other, t.dictionary, MAX_LEN)

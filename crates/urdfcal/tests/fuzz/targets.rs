@@ -92,6 +92,7 @@ pub fn decimal_origin(rng: &mut ChaCha8Rng) -> Origin {
 pub const URDF: Target = Target {
     name: "urdf",
     check: check_urdf,
+    generate: Some(|rng| super::gen_urdf::random_urdf(rng).text.into_bytes()),
     dictionary: &[
         "<link name=\"x\"/>",
         "<link name=\"base\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>",
@@ -464,6 +465,7 @@ const CSV_DICTIONARY: &[&str] = &[
 pub const POSES: Target = Target {
     name: "poses",
     check: check_poses,
+    generate: None,
     dictionary: CSV_DICTIONARY,
 };
 
@@ -542,6 +544,7 @@ fn check_poses(input: &[u8]) -> Checked {
 pub const SWEEPS: Target = Target {
     name: "sweeps",
     check: check_sweeps,
+    generate: None,
     dictionary: CSV_DICTIONARY,
 };
 
@@ -631,6 +634,7 @@ const JSON_DICTIONARY: &[&str] = &[
 pub const CORRECTIONS: Target = Target {
     name: "corrections",
     check: check_corrections,
+    generate: None,
     dictionary: JSON_DICTIONARY,
 };
 
@@ -689,6 +693,7 @@ fn check_corrections(input: &[u8]) -> Checked {
 pub const REPORT: Target = Target {
     name: "report",
     check: check_report,
+    generate: None,
     dictionary: JSON_DICTIONARY,
 };
 
