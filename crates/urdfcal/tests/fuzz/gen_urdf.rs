@@ -8,6 +8,9 @@ use urdfcal::urdf::JointKind;
 
 use super::targets::decimal;
 
+/// An `<origin>`'s `xyz` and `rpy`, each of which may be left out.
+pub type GenOrigin = (Option<[f64; 3]>, Option<[f64; 3]>);
+
 /// A joint as the generator meant it.
 #[derive(Debug, Clone)]
 pub struct GenJoint {
@@ -16,7 +19,7 @@ pub struct GenJoint {
     pub parent: String,
     pub child: String,
     /// `None`: no `<origin>`; else its `xyz` and `rpy` (each may be left out).
-    pub origin: Option<(Option<[f64; 3]>, Option<[f64; 3]>)>,
+    pub origin: Option<GenOrigin>,
     /// `None`: no `<axis>`.
     pub axis: Option<[f64; 3]>,
     /// `(lower, upper)` of a `<limit>`.
@@ -56,8 +59,8 @@ impl Style {
     }
 }
 
-fn pick<'a, T>(rng: &mut ChaCha8Rng, xs: &'a [T]) -> &'a T {
-    &xs[rng.random_range(0..xs.len())]
+fn pick<T: Copy>(rng: &mut ChaCha8Rng, xs: &[T]) -> T {
+    xs[rng.random_range(0..xs.len())]
 }
 
 /// `x` (a decimal-exact value) in one of the forms `f64::from_str` reads back exactly.
@@ -76,9 +79,9 @@ fn number(rng: &mut ChaCha8Rng, x: f64) -> String {
 }
 
 fn numbers(rng: &mut ChaCha8Rng, v: &[f64; 3]) -> String {
-    let sep = *pick(rng, &[" ", " ", "  ", "\t", "\n      "]);
-    let lead = *pick(rng, &["", "", " ", "\t"]);
-    let trail = *pick(rng, &["", "", " ", "\n"]);
+    let sep = pick(rng, &[" ", " ", "  ", "\t", "\n      "]);
+    let lead = pick(rng, &["", "", " ", "\t"]);
+    let trail = pick(rng, &["", "", " ", "\n"]);
     let parts: Vec<String> = v.iter().map(|&x| number(rng, x)).collect();
     format!("{lead}{}{trail}", parts.join(sep))
 }
@@ -98,7 +101,7 @@ fn axis(rng: &mut ChaCha8Rng) -> [f64; 3] {
     loop {
         let a = if rng.random_bool(0.5) {
             let mut a = [0.0; 3];
-            a[rng.random_range(0..3)] = *pick(rng, &[1.0, -1.0]);
+            a[rng.random_range(0..3)] = pick(rng, &[1.0, -1.0]);
             a
         } else {
             vec3(rng, 1.5)
@@ -116,16 +119,16 @@ fn comment(rng: &mut ChaCha8Rng) -> &'static str {
         "<?ignored processing instruction?>",
         "<!-- multi\n     line -->",
     ];
-    *pick(rng, &COMMENTS)
+    pick(rng, &COMMENTS)
 }
 
 /// A random valid URDF of 1 to 12 links.
 pub fn random_urdf(rng: &mut ChaCha8Rng) -> Generated {
     let st = Style {
-        nl: *pick(rng, &["\n", "\r\n"]),
-        quote: *pick(rng, &['"', '\'']),
-        eq: *pick(rng, &["=", "=", " = "]),
-        indent: *pick(rng, &["  ", "\t", "", "    "]),
+        nl: pick(rng, &["\n", "\r\n"]),
+        quote: pick(rng, &['"', '\'']),
+        eq: pick(rng, &["=", "=", " = "]),
+        indent: pick(rng, &["  ", "\t", "", "    "]),
     };
     let n_links = rng.random_range(1..=12);
     let links: Vec<String> = (0..n_links)
@@ -133,7 +136,7 @@ pub fn random_urdf(rng: &mut ChaCha8Rng) -> Generated {
         .collect();
     let mut joints = Vec::new();
     for (i, child) in links.iter().enumerate().skip(1) {
-        let kind = *pick(
+        let kind = pick(
             rng,
             &[
                 JointKind::Revolute,
