@@ -13,7 +13,7 @@
 //! An input whose check panics, hangs or breaks an invariant is written to
 //! `URDFCAL_FUZZ_OUT/<target>-seed<S>-<n>.bin` and the test fails naming that file;
 //! `URDFCAL_FUZZ_REPLAY=<file> cargo test -p urdfcal --test fuzz replay_<target>` runs
-//! one saved input again.
+//! one saved input again (an absolute path: tests run in the package folder).
 //!
 //! Accepted mutants join a bounded pool of parents (so mutations reach past the first
 //! error), the only feedback this fuzzer has: there is no coverage instrumentation on

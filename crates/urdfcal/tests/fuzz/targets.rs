@@ -146,16 +146,18 @@ fn check_urdf(input: &[u8]) -> Checked {
     let mut rng = rng_for(input);
     patch_invariants(&u, text, &mut rng)?;
     let mut verdict = chains(&u, &mut rng)?;
-    if let Some(j) = u
-        .joints
-        .iter()
-        .find(|j| j.origin.xyz.amax() > LIMIT_ORIGIN_M || j.origin.rpy.amax() > LIMIT_JOINT_RAD)
-    {
+    let beyond = |l: &urdfcal::urdf::Limit| l.lower.abs().max(l.upper.abs()) > LIMIT_JOINT_RAD;
+    if let Some(j) = u.joints.iter().find(|j| {
+        j.origin.xyz.amax() > LIMIT_ORIGIN_M
+            || j.origin.rpy.amax() > LIMIT_JOINT_RAD
+            || j.limit.as_ref().is_some_and(beyond)
+    }) {
         verdict = absurd(format!(
-            "urdf: joint '{}' origin xyz {:?} rpy {:?}",
+            "urdf: joint '{}' origin xyz {:?} rpy {:?} limit {:?}",
             j.name,
             j.origin.xyz.as_slice(),
-            j.origin.rpy.as_slice()
+            j.origin.rpy.as_slice(),
+            j.limit.map(|l| (l.lower, l.upper))
         ))?;
     }
     Ok(verdict)
@@ -396,7 +398,7 @@ fn fk_matches_naive(u: &Urdf, chain: &Chain, rng: &mut ChaCha8Rng) -> Checked {
             .map(|(_, v)| v.abs())
             .sum();
         let t = kin.world_from_tip(&q);
-        if !plausible {
+        if !plausible || q.iter().any(|v| v.abs() > LIMIT_JOINT_RAD) {
             // Sums of translations near f64::MAX overflow, in any order of products.
             if !iso_finite(&t) {
                 return absurd(format!("urdf: FK not finite, q = {q:?}"));
