@@ -96,3 +96,16 @@ fn replay_corrections() {
 fn replay_report() {
     engine::replay(&targets::REPORT);
 }
+
+/// The sweeps corpus reaches the axis fit (the consumer the sweeps target runs), not
+/// just the reader.
+#[test]
+fn corpus_sweeps_reach_the_axis_fit() {
+    let chain = urdfcal::Chain::baxter_left_arm();
+    let names = chain.joint_names();
+    for (name, bytes) in corpus("sweeps") {
+        let s = urdfcal::SweepSet::read(&bytes[..], &name, Some(&names)).unwrap();
+        let fit = urdfcal::axis::sweeps::fit_sweeps(&chain, &s, &Default::default());
+        assert!(fit.is_ok(), "{name}: {:?}", fit.err());
+    }
+}
