@@ -109,3 +109,51 @@ fn corpus_sweeps_reach_the_axis_fit() {
         assert!(fit.is_ok(), "{name}: {:?}", fit.err());
     }
 }
+
+/// The harness itself: a panic, a hang and a broken invariant are each caught, counted
+/// as failures and saved; the other inputs go on.
+#[test]
+fn engine_catches_panics_hangs_and_invariants() {
+    fn check(input: &[u8]) -> engine::Checked {
+        if input.starts_with(b"# measured") {
+            std::thread::sleep(std::time::Duration::from_millis(1500));
+        }
+        if input.starts_with(b"left_s0") && input.len() < 700 {
+            panic!("boom");
+        }
+        if input.starts_with(b"left_s0") {
+            return Err("broken".into());
+        }
+        Ok(Verdict::Rejected)
+    }
+    let target = engine::Target {
+        name: "poses",
+        check,
+        dictionary: &["x"],
+        generate: None,
+    };
+    let out = tempfile::tempdir().unwrap();
+    let settings = engine::Settings {
+        secs: 0.0,
+        seed: 1,
+        timeout: std::time::Duration::from_millis(300),
+        out: out.path().to_path_buf(),
+    };
+    // The corpus in name order: crlf_comment_extra.csv (hangs), identify.csv (1389
+    // bytes: invariant), no_sigma.csv (642 bytes: panics).
+    let stats = engine::run_with(&target, &settings);
+    assert_eq!(stats.execs, 3);
+    assert_eq!(stats.failures.len(), 3, "{:?}", stats.failures);
+    assert!(
+        stats.failures[0].starts_with("hang"),
+        "{:?}",
+        stats.failures
+    );
+    assert!(stats.failures[1].starts_with("invariant: broken"));
+    assert!(
+        stats.failures[2].starts_with("panic: boom"),
+        "{:?}",
+        stats.failures
+    );
+    assert_eq!(std::fs::read_dir(out.path()).unwrap().count(), 3);
+}

@@ -154,10 +154,17 @@ impl Worker {
         Worker { tx, rx }
     }
 
-    /// `None`: no answer within `timeout` (the worker is then stuck and abandoned).
-    fn run(&self, input: Vec<u8>, timeout: Duration) -> Option<Outcome> {
+    /// The outcome, and whether it came later than `timeout`. `None`: no answer within
+    /// a grace period after that either (the worker is stuck and abandoned). The grace
+    /// period tells a slow panic (printing a backtrace can take longer than the limit)
+    /// from a hang.
+    fn run(&self, input: Vec<u8>, timeout: Duration) -> Option<(Outcome, bool)> {
         self.tx.send(input).ok()?;
-        self.rx.recv_timeout(timeout).ok()
+        if let Ok(o) = self.rx.recv_timeout(timeout) {
+            return Some((o, false));
+        }
+        let grace = (timeout * 5).max(Duration::from_secs(5));
+        self.rx.recv_timeout(grace).ok().map(|o| (o, true))
     }
 }
 
@@ -199,6 +206,23 @@ fn record(s: &Settings, target: &str, n: u64, input: &[u8], what: &str) -> Strin
 /// broken invariant, naming the saved inputs.
 pub fn run(t: &Target) -> Stats {
     let s = Settings::from_env();
+    let stats = run_with(t, &s);
+    assert!(
+        stats.failures.is_empty(),
+        "fuzz {}: {} failure(s) (reproduce with URDFCAL_FUZZ_SEED={} URDFCAL_FUZZ_SECS={} \
+         or URDFCAL_FUZZ_REPLAY=<file>):\n{}",
+        t.name,
+        stats.failures.len(),
+        s.seed,
+        s.secs,
+        stats.failures.join("\n")
+    );
+    stats
+}
+
+/// [`run`] with explicit settings, returning the failures instead of failing.
+pub fn run_with(t: &Target, s: &Settings) -> Stats {
+    let s = s.clone();
     let seed = s.seed ^ fnv(t.name.as_bytes());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let corpus: Vec<Vec<u8>> = corpus(t.name).into_iter().map(|(_, b)| b).collect();
@@ -237,15 +261,23 @@ pub fn run(t: &Target) -> Stats {
                 stats.failures.push(record(&s, t.name, n, &input, &what));
                 worker = Worker::new(t.check);
             }
-            Some(Outcome::Panicked(msg)) => {
+            Some((Outcome::Panicked(msg), _)) => {
                 let what = format!("panic: {msg}");
                 stats.failures.push(record(&s, t.name, n, &input, &what));
             }
-            Some(Outcome::Done(Err(msg))) => {
+            Some((Outcome::Done(_), true)) => {
+                let what = format!(
+                    "hang: took {:.2} s, more than the limit of {:?}",
+                    t0.elapsed().as_secs_f64(),
+                    s.timeout
+                );
+                stats.failures.push(record(&s, t.name, n, &input, &what));
+            }
+            Some((Outcome::Done(Err(msg)), false)) => {
                 let what = format!("invariant: {msg}");
                 stats.failures.push(record(&s, t.name, n, &input, &what));
             }
-            Some(Outcome::Done(Ok(v))) => {
+            Some((Outcome::Done(Ok(v)), false)) => {
                 let keep = !matches!(v, Verdict::Rejected) && (n as usize) > corpus.len();
                 match v {
                     Verdict::Rejected => stats.rejected += 1,
@@ -292,16 +324,6 @@ pub fn run(t: &Target) -> Stats {
     for a in &stats.absurd_examples {
         println!("  absurd accepted: {a}");
     }
-    assert!(
-        stats.failures.is_empty(),
-        "fuzz {}: {} failure(s) (reproduce with URDFCAL_FUZZ_SEED={} URDFCAL_FUZZ_SECS={} \
-         or URDFCAL_FUZZ_REPLAY=<file>):\n{}",
-        t.name,
-        stats.failures.len(),
-        s.seed,
-        s.secs,
-        stats.failures.join("\n")
-    );
     stats
 }
 
