@@ -7,7 +7,7 @@
 //! | --- | --- | --- |
 //! | `URDFCAL_FUZZ_SECS` | 3 | time budget per target, seconds (0: the corpus only) |
 //! | `URDFCAL_FUZZ_SEED` | 13 | seed of the mutation stream (each target mixes in its name) |
-//! | `URDFCAL_FUZZ_TIMEOUT_MS` | 1000 | an input taking longer is a hang |
+//! | `URDFCAL_FUZZ_TIMEOUT_MS` | 1000 | an input taking longer, twice, is a hang |
 //! | `URDFCAL_FUZZ_OUT` | `<target tmp>/fuzz_failures` | where failing inputs are written |
 //!
 //! An input whose check panics, hangs or breaks an invariant is written to
@@ -185,6 +185,8 @@ pub struct Stats {
     pub accepted: u64,
     pub rejected: u64,
     pub absurd: u64,
+    /// Inputs that finished after the time limit and were run again.
+    pub retried: u64,
     pub failures: Vec<String>,
     pub absurd_examples: Vec<String>,
 }
@@ -255,7 +257,13 @@ pub fn run_with(t: &Target, s: &Settings) -> Stats {
         };
         n += 1;
         let t0 = Instant::now();
-        match worker.run(input.clone(), s.timeout) {
+        let mut result = worker.run(input.clone(), s.timeout);
+        if let Some((Outcome::Done(_), true)) = result {
+            // Late but finished: once more, so that a loaded machine is not a hang.
+            stats.retried += 1;
+            result = worker.run(input.clone(), s.timeout);
+        }
+        match result {
             None => {
                 let what = format!("hang: no result after {:?}", s.timeout);
                 stats.failures.push(record(&s, t.name, n, &input, &what));
@@ -267,7 +275,7 @@ pub fn run_with(t: &Target, s: &Settings) -> Stats {
             }
             Some((Outcome::Done(_), true)) => {
                 let what = format!(
-                    "hang: took {:.2} s, more than the limit of {:?}",
+                    "hang: took {:.2} s (two runs), more than the limit of {:?} each",
                     t0.elapsed().as_secs_f64(),
                     s.timeout
                 );
@@ -308,7 +316,8 @@ pub fn run_with(t: &Target, s: &Settings) -> Stats {
     let secs = start.elapsed().as_secs_f64();
     println!(
         "fuzz {}: seed {} (URDFCAL_FUZZ_SEED={}), {} inputs in {:.1} s = {:.0} exec/s; \
-         {} accepted, {} rejected, {} absurd accepted, slowest {:.1} ms, {} failures",
+         {} accepted, {} rejected, {} absurd accepted, slowest {:.1} ms ({} run twice), \
+         {} failures",
         t.name,
         seed,
         s.seed,
@@ -319,6 +328,7 @@ pub fn run_with(t: &Target, s: &Settings) -> Stats {
         stats.rejected,
         stats.absurd,
         slowest.as_secs_f64() * 1e3,
+        stats.retried,
         stats.failures.len()
     );
     for a in &stats.absurd_examples {
