@@ -36,3 +36,19 @@ fn regression_axis_near_f64_max_is_normalised() {
         assert!(e.contains("zero length"), "{xyz}: {e}");
     }
 }
+
+/// Nested DTD entities ("billion laughs", 10^9 expansions) are refused at once, not
+/// expanded (the DTD is allowed: exporters write one).
+#[test]
+fn nested_entities_are_refused_quickly() {
+    let mut doc = String::from("<?xml version=\"1.0\"?>\n<!DOCTYPE robot [\n<!ENTITY a0 \"1 \">\n");
+    for i in 1..10 {
+        let refs = format!("&a{};", i - 1).repeat(10);
+        doc.push_str(&format!("<!ENTITY a{i} \"{refs}\">\n"));
+    }
+    doc.push_str("]>\n<robot name=\"r\"><link name=\"a\" x=\"&a9;\"/></robot>\n");
+    let t = std::time::Instant::now();
+    let e = Urdf::parse(&doc, "t.urdf").unwrap_err().to_string();
+    assert!(t.elapsed().as_secs_f64() < 1.0);
+    assert!(e.starts_with("t.urdf:"), "{e}");
+}
