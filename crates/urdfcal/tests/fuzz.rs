@@ -155,5 +155,10 @@ fn engine_catches_panics_hangs_and_invariants() {
         "{:?}",
         stats.failures
     );
-    assert_eq!(std::fs::read_dir(out.path()).unwrap().count(), 3);
+    let saved: Vec<String> = std::fs::read_dir(out.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.contains("slowest"))
+        .collect();
+    assert_eq!(saved.len(), 3, "{saved:?}");
 }

@@ -197,7 +197,13 @@ pub const MAX_LEN: usize = 256 * 1024;
 const POOL: usize = 512;
 
 /// Saves a failing input and returns the line that describes it.
-fn record(s: &Settings, target: &str, n: u64, input: &[u8], what: &str) -> String {
+fn record(
+    s: &Settings,
+    target: &str,
+    n: impl std::fmt::Display,
+    input: &[u8],
+    what: &str,
+) -> String {
     std::fs::create_dir_all(&s.out).unwrap();
     let path = s.out.join(format!("{target}-seed{}-{n}.bin", s.seed));
     std::fs::write(&path, input).unwrap();
@@ -234,6 +240,7 @@ pub fn run_with(t: &Target, s: &Settings) -> Stats {
     let start = Instant::now();
     let budget = Duration::from_secs_f64(s.secs);
     let mut slowest = Duration::ZERO;
+    let mut slowest_input = Vec::new();
     let mut n: u64 = 0;
     loop {
         let input = if (n as usize) < corpus.len() {
@@ -262,6 +269,10 @@ pub fn run_with(t: &Target, s: &Settings) -> Stats {
             // Late but finished: once more, so that a loaded machine is not a hang.
             stats.retried += 1;
             result = worker.run(input.clone(), s.timeout);
+        }
+        if t0.elapsed() > slowest {
+            slowest = t0.elapsed();
+            slowest_input.clone_from(&input);
         }
         match result {
             None => {
@@ -307,7 +318,6 @@ pub fn run_with(t: &Target, s: &Settings) -> Stats {
                 }
             }
         }
-        slowest = slowest.max(t0.elapsed());
         stats.execs += 1;
         if stats.failures.len() >= 5 {
             break;
@@ -333,6 +343,10 @@ pub fn run_with(t: &Target, s: &Settings) -> Stats {
     );
     for a in &stats.absurd_examples {
         println!("  absurd accepted: {a}");
+    }
+    if slowest > s.timeout / 10 {
+        let what = format!("slowest input ({:.1} ms)", slowest.as_secs_f64() * 1e3);
+        println!("  {}", record(&s, t.name, "slowest", &slowest_input, &what));
     }
     stats
 }

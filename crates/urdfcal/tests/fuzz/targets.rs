@@ -15,11 +15,11 @@ use nalgebra::{Isometry3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use urdfcal::calibrate::report::CalibrationReport;
-use urdfcal::data::{PoseSet, SweepSet, MAX_PLAUSIBLE_COORDINATE_M};
+use urdfcal::data::{DataError, PoseSet, SweepSet, MAX_PLAUSIBLE_COORDINATE_M};
 use urdfcal::model::{Chain, Motion};
 use urdfcal::report::PoseErrors;
 use urdfcal::urdf::write::KEEP_TOLERANCE;
-use urdfcal::urdf::{patch, Corrections, Origin, OriginEdit, Urdf};
+use urdfcal::urdf::{patch, Corrections, Origin, OriginEdit, Urdf, UrdfError};
 
 use super::common::naive_tip;
 use super::engine::{fnv, Checked, Target, Verdict};
@@ -58,6 +58,37 @@ fn refused(e: impl std::fmt::Display, file: &str) -> Checked {
         return Err(format!("error message does not name the file: {m}"));
     }
     Ok(Verdict::Rejected)
+}
+
+/// Lines of `input`, counting `\n` and `\r` each (an upper bound for any reader).
+fn max_line(input: &[u8]) -> usize {
+    1 + input.iter().filter(|&&b| b == b'\n' || b == b'\r').count()
+}
+
+/// A URDF refusal: names the file, at a line and column inside the text.
+fn urdf_refused(e: UrdfError, input: &[u8]) -> Checked {
+    let pos = match &e {
+        UrdfError::Xml { line, col, .. } | UrdfError::Invalid { line, col, .. } => {
+            Some((*line as usize, *col))
+        }
+        _ => None,
+    };
+    if let Some((line, col)) = pos {
+        if line == 0 || col == 0 || line > max_line(input) {
+            return Err(format!("error position {line}:{col} outside the text: {e}"));
+        }
+    }
+    refused(e, URDF_FILE)
+}
+
+/// A CSV refusal: names the file, at a line inside the text.
+fn csv_refused(e: DataError, input: &[u8]) -> Checked {
+    if let DataError::BadCell { line, .. } = &e {
+        if *line == 0 || *line > max_line(input) {
+            return Err(format!("error line {line} outside the text: {e}"));
+        }
+    }
+    refused(e, CSV_FILE)
 }
 
 fn finite3(v: &Vector3<f64>) -> bool {
@@ -140,7 +171,7 @@ fn check_urdf(input: &[u8]) -> Checked {
     };
     let u = match Urdf::parse(text, URDF_FILE) {
         Ok(u) => u,
-        Err(e) => return refused(e, URDF_FILE),
+        Err(e) => return urdf_refused(e, input),
     };
     urdf_invariants(&u, text)?;
     let mut rng = rng_for(input);
@@ -484,9 +515,9 @@ fn check_poses(input: &[u8]) -> Checked {
         Ok(p) => p,
         Err(e) => {
             if let Err(e) = &read_joints {
-                refused(e, CSV_FILE)?;
+                csv_refused(e.clone(), input)?;
             }
-            return refused(e, CSV_FILE);
+            return csv_refused(e, input);
         }
     };
     let n = p.len();
@@ -589,7 +620,7 @@ fn check_sweeps(input: &[u8]) -> Checked {
     }
     let s = match SweepSet::read(input, CSV_FILE, Some(&names)) {
         Ok(s) => s,
-        Err(e) => return refused(e, CSV_FILE),
+        Err(e) => return csv_refused(e, input),
     };
     sweep_invariants(&s)?;
     // What `axes` and the axis method do with them: an error is fine, a panic is not.
