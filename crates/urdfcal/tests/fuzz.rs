@@ -119,7 +119,7 @@ fn engine_catches_panics_hangs_and_invariants() {
             std::thread::sleep(std::time::Duration::from_millis(1500));
         }
         if input.starts_with(b"left_s0") && input.len() < 700 {
-            panic!("boom");
+            panic!("boom (an intended panic: the self-test of the fuzz harness)");
         }
         if input.starts_with(b"left_s0") {
             return Err("broken".into());
