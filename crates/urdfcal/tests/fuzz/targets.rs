@@ -24,10 +24,11 @@ use urdfcal::urdf::{patch, Corrections, Origin, OriginEdit, Urdf, UrdfError};
 use super::common::naive_tip;
 use super::engine::{fnv, Checked, Target, Verdict};
 
-/// Whether the readers refuse values beyond the plausibility limits below (issue 13,
-/// item 2: branch `harden`). While `false`, an accepted value beyond a limit is
-/// counted and shown as "absurd accepted"; set it to `true` when the limits are in the
-/// readers, and every such input becomes a failure.
+/// Whether the library readers refuse values beyond the plausibility limits below.
+/// They do not: the command line applies the limits after reading
+/// (`crates/urdfcal-cli/src/checks.rs`, tested by `cli_catalogue`), so here an
+/// accepted value beyond a limit is counted and shown as "absurd accepted", not a
+/// failure. Set it to `true` if the limits move into the readers.
 pub const LIMITS_ENFORCED: bool = false;
 /// Largest plausible joint origin or tool coordinate (m).
 pub const LIMIT_ORIGIN_M: f64 = 100.0;
