@@ -546,8 +546,9 @@ fn check_poses(input: &[u8]) -> Checked {
         }
     }
     if let Some(s) = p.sigma() {
-        if s.len() != n || !s.iter().all(|&s| s > 0.0 && s <= 0.1) {
-            return bad("sigma not in (0, 0.1] m");
+        if s.len() != n || !s.iter().all(|&s| (0.0..=0.1).contains(&s)) {
+            // 0 is noise-free (weighted with the 1 µm floor).
+            return bad("sigma not in [0, 0.1] m");
         }
     }
     // Positions are optional for read_joints: it accepts what read accepts.
@@ -592,7 +593,8 @@ fn sweep_invariants(s: &SweepSet) -> Result<(), String> {
         let Some(jidx) = s.joint_names.iter().position(|j| *j == w.joint) else {
             return Err(format!("sweeps: joint '{}' not a column", w.joint));
         };
-        let sizes = n >= 3 && w.q.len() == n * dof && w.angles.len() == n && w.lines.len() == n;
+        // Groups of fewer than 3 points are read; the axis stage skips them (a warning).
+        let sizes = n >= 1 && w.q.len() == n * dof && w.angles.len() == n && w.lines.len() == n;
         if !sizes {
             return Err(format!("sweeps: sizes of the sweep of '{}'", w.joint));
         }
