@@ -88,6 +88,20 @@ impl InputArgs {
 }
 
 /// A library mapping error on a file as a CLI error naming the flag.
+/// `e` with its hint naming the flag that gave the file (`... (the file of --poses)`).
+pub fn at_flag(flag: &str, e: CliError) -> CliError {
+    match e {
+        CliError::Input {
+            message,
+            hint: Some(h),
+        } => CliError::Input {
+            message,
+            hint: Some(format!("{h} (in the file of {flag})")),
+        },
+        e => e,
+    }
+}
+
 pub fn data_error(e: urdfcal::data::DataError) -> CliError {
     use urdfcal::data::DataError;
     match e {
@@ -132,10 +146,14 @@ pub fn read_poses(
     opts: &ReadOptions,
 ) -> CliResult<PoseSet> {
     let names = chain.joint_names();
-    let p = PoseSet::from_path_with(path, &names, opts).map_err(data_error)?;
+    let p =
+        PoseSet::from_path_with(path, &names, opts).map_err(|e| at_flag(flag, data_error(e)))?;
     note_ignored(p.file(), p.ignored_columns());
     crate::checks::joint_values(&p, flag)?;
-    warn_limits(&p.check_limits(chain).map_err(data_error)?);
+    warn_limits(
+        &p.check_limits(chain)
+            .map_err(|e| at_flag(flag, data_error(e)))?,
+    );
     Ok(p)
 }
 
@@ -147,10 +165,14 @@ pub fn read_joints(
     opts: &ReadOptions,
 ) -> CliResult<PoseSet> {
     let names = chain.joint_names();
-    let p = PoseSet::joints_from_path_with(path, &names, opts).map_err(data_error)?;
+    let p = PoseSet::joints_from_path_with(path, &names, opts)
+        .map_err(|e| at_flag(flag, data_error(e)))?;
     note_ignored(p.file(), p.ignored_columns());
     crate::checks::joint_values(&p, flag)?;
-    warn_limits(&p.check_limits(chain).map_err(data_error)?);
+    warn_limits(
+        &p.check_limits(chain)
+            .map_err(|e| at_flag(flag, data_error(e)))?,
+    );
     Ok(p)
 }
 
@@ -162,11 +184,15 @@ pub fn read_sweeps(
     opts: &ReadOptions,
 ) -> CliResult<SweepSet> {
     let names: Option<Vec<&str>> = chain.map(|c| c.joint_names());
-    let s = SweepSet::from_path_with(path, names.as_deref(), opts).map_err(data_error)?;
+    let s = SweepSet::from_path_with(path, names.as_deref(), opts)
+        .map_err(|e| at_flag(flag, data_error(e)))?;
     note_ignored(&s.file, &s.ignored_columns);
     crate::checks::sweep_joint_values(&s, flag)?;
     if let Some(c) = chain {
-        warn_limits(&s.check_limits(c).map_err(data_error)?);
+        warn_limits(
+            &s.check_limits(c)
+                .map_err(|e| at_flag(flag, data_error(e)))?,
+        );
     }
     Ok(s)
 }

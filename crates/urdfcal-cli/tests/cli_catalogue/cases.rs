@@ -199,6 +199,18 @@ pub fn calibrate() -> Vec<Case> {
             &["not usable", "the wrong σ", "nothing was written"],
         ),
         case(
+            "a position in millimetres: the hint names the flag",
+            "calibrate {R} --poses xmm.csv --out o.urdf",
+            2,
+            &["xmm.csv:3", "millimetres", "hint:", "(in the file of --poses)"],
+        ),
+        case(
+            "a joint value in degrees in --validate: the hint names the flag",
+            "calibrate {R} --poses identify.csv --validate qdeg.csv --out o.urdf",
+            2,
+            &["qdeg.csv:4", "--angles deg", "(in the file of --validate)"],
+        ),
+        case(
             "a negative sigma in the file",
             "calibrate {R} --poses negsig.csv --method lm --out o.urdf",
             2,

@@ -112,6 +112,9 @@ pub fn build(big: bool) -> tempfile::TempDir {
         &add_column(&strip_sigma(&identify), "sigma", "0"),
     );
     write("bigq.csv", &replace_cell(&identify, 3, 1, "1e308"));
+    // A measured x in millimetres (row 2) and a joint value in degrees (row 3).
+    write("xmm.csv", &replace_cell(&identify, 2, 7, "812.5"));
+    write("qdeg.csv", &replace_cell(&identify, 3, 1, "75.0"));
     write("negsig.csv", &replace_cell(&identify, 2, 10, "-0.001"));
     let sweeps = read("sweeps.csv");
     write("bigsweep.csv", &replace_cell(&sweeps, 2, 1, "12345.6"));
