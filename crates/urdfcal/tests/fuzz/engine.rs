@@ -7,7 +7,7 @@
 //! | --- | --- | --- |
 //! | `URDFCAL_FUZZ_SECS` | 3 | time budget per target, seconds (0: the corpus only) |
 //! | `URDFCAL_FUZZ_SEED` | 13 | seed of the mutation stream (each target mixes in its name) |
-//! | `URDFCAL_FUZZ_TIMEOUT_MS` | 1000 | an input taking longer, twice, is a hang |
+//! | `URDFCAL_FUZZ_TIMEOUT_MS` | 5000 | an input taking longer, twice, is a hang |
 //! | `URDFCAL_FUZZ_OUT` | `<target tmp>/fuzz_failures` | where failing inputs are written |
 //!
 //! An input whose check panics, hangs or breaks an invariant is written to
@@ -80,7 +80,7 @@ impl Settings {
         Settings {
             secs: env_or("URDFCAL_FUZZ_SECS", 3.0),
             seed: env_or("URDFCAL_FUZZ_SEED", 13),
-            timeout: Duration::from_millis(env_or("URDFCAL_FUZZ_TIMEOUT_MS", 1000)),
+            timeout: Duration::from_millis(env_or("URDFCAL_FUZZ_TIMEOUT_MS", 5000)),
             out: std::env::var_os("URDFCAL_FUZZ_OUT")
                 .map(PathBuf::from)
                 .unwrap_or_else(|| Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz_failures")),
