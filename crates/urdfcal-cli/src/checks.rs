@@ -44,6 +44,21 @@ pub fn urdf(urdf: &Urdf) -> CliResult {
                 "URDF origins are in metres: fix the <origin xyz=...> of that joint",
             ));
         }
+        if let Some(v) = j.origin.rpy.iter().find(|v| v.abs() > MAX_JOINT_VALUE) {
+            return Err(CliError::with_hint(
+                format!(
+                    "{}:{}:{}: joint '{}': origin angle {} rad is beyond the plausibility \
+                     limit of {} rad",
+                    urdf.file_name,
+                    j.loc.line(),
+                    j.loc.col(),
+                    j.name,
+                    fmt_num(*v),
+                    fmt_num(MAX_JOINT_VALUE)
+                ),
+                "URDF rpy angles are in radians: fix the <origin rpy=...> of that joint",
+            ));
+        }
     }
     // A command may load its URDF twice (study): warn once per process.
     static WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);

@@ -53,7 +53,39 @@ const DICTIONARY: &[&str] = &[
 
 /// Runs `args` (with `{}` replaced by the mutated file) on mutants of the corpus
 /// `name` for the time budget.
+/// Whether an accepted input holds a value the command line must refuse (its
+/// plausibility limits, `crates/urdfcal-cli/src/checks.rs`), and which.
+type Absurd = fn(&[u8]) -> Option<String>;
+
+/// A URDF origin beyond 100 m or 1e4 rad, as the library reads it.
+fn absurd_urdf(bytes: &[u8]) -> Option<String> {
+    let text = std::str::from_utf8(bytes).ok()?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let u = urdfcal::urdf::Urdf::parse(text, "input.urdf").ok()?;
+    u.joints.iter().find_map(|j| {
+        let xyz = j.origin.xyz.iter().find(|v| v.abs() > 100.0);
+        let rpy = j.origin.rpy.iter().find(|v| v.abs() > 1e4);
+        xyz.or(rpy)
+            .map(|v| format!("joint '{}': origin value {v}", j.name))
+    })
+}
+
+/// A joint value beyond ±1e4 rad in a poses file of the embedded Baxter's left arm.
+fn absurd_poses(bytes: &[u8]) -> Option<String> {
+    let chain = urdfcal::Chain::baxter_left_arm();
+    let names = chain.joint_names();
+    let p = urdfcal::PoseSet::read(bytes, "input.csv", &names).ok()?;
+    p.q()
+        .iter()
+        .find(|v| v.abs() > 1e4)
+        .map(|v| format!("joint value {v}"))
+}
+
 fn fuzz_command(name: &str, ext: &str, args: &[&str]) {
+    fuzz_command_with(name, ext, args, None)
+}
+
+fn fuzz_command_with(name: &str, ext: &str, args: &[&str], absurd: Option<Absurd>) {
     let secs: f64 = env_or("URDFCAL_FUZZ_SECS", 3.0) / 4.0;
     let seed: u64 = env_or("URDFCAL_FUZZ_SEED", 13);
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ name.len() as u64 ^ (args.len() as u64) << 8);
@@ -86,6 +118,16 @@ fn fuzz_command(name: &str, ext: &str, args: &[&str]) {
             .unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         let code = out.status.code();
+        let accepted_absurd = (code == Some(0))
+            .then(|| absurd.and_then(|f| f(&bytes)))
+            .flatten();
+        if let Some(what) = &accepted_absurd {
+            let keep = dir.keep();
+            panic!(
+                "urdfcal {argv:?}: exit 0 on an absurd value ({what}); input kept in {}",
+                keep.display()
+            );
+        }
         let ok = matches!(code, Some(0) | Some(2))
             && !stderr.contains("panicked")
             && std::fs::read(&input).unwrap() == bytes;
@@ -139,7 +181,12 @@ fn cli_fuzz_validate_report() {
 
 #[test]
 fn cli_fuzz_validate_poses() {
-    fuzz_command("poses", "csv", &["validate", "--poses", "{}"]);
+    fuzz_command_with(
+        "poses",
+        "csv",
+        &["validate", "--poses", "{}"],
+        Some(absurd_poses),
+    );
 }
 
 #[test]
@@ -149,5 +196,5 @@ fn cli_fuzz_axes_sweeps() {
 
 #[test]
 fn cli_fuzz_info_urdf() {
-    fuzz_command("urdf", "urdf", &["info", "--urdf", "{}"]);
+    fuzz_command_with("urdf", "urdf", &["info", "--urdf", "{}"], Some(absurd_urdf));
 }
