@@ -268,7 +268,7 @@ impl RobotArgs {
                                 "{}: {} leaf links below '{base}': {}",
                                 urdf.file_name,
                                 leaves.len(),
-                                leaves.join(", ")
+                                short_list(&leaves)
                             ),
                             "choose the chain's tip with --tip LINK",
                         ))
