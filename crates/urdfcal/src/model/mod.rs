@@ -13,7 +13,8 @@
 //!
 //! [`Chain::kinematics`] precomputes a [`Kinematics`] for one parameter vector; it
 //! evaluates forward kinematics ([`kinematics`]) and Jacobians ([`jacobian`]) for many
-//! joint vectors without allocating.
+//! joint vectors without allocating. [`gravity`] gives the joint torques that hold the
+//! chain against gravity, from the URDF's `<inertial>` masses.
 //!
 //! ```
 //! use nalgebra::Vector3;
@@ -37,6 +38,7 @@
 pub mod axis_jacobian;
 pub mod chain;
 pub mod error;
+pub mod gravity;
 pub mod jacobian;
 pub mod kinematics;
 pub mod layout;
@@ -48,6 +50,7 @@ pub(crate) mod trig;
 pub use axis_jacobian::AxisGeometry;
 pub use chain::{Chain, ChainJoint, ChainLink, Motion};
 pub use error::{ChainError, ModelError};
+pub use gravity::{GravityError, GravityTorques, MassModel, Payload};
 pub use kinematics::Kinematics;
 pub use layout::Layout;
 pub use param_vector::{Params, ParamsLengthError};
