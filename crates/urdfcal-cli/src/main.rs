@@ -34,6 +34,8 @@ enum Command {
     Info(cmd::info::Args),
     /// Forward kinematics of the joint vectors in a CSV file.
     Fk(cmd::fk::Args),
+    /// Gravity torques (holding torques) of the joint vectors in a CSV file.
+    Torques(cmd::torques::Args),
     /// Write a URDF with corrected joint origins from a corrections JSON file.
     Apply(cmd::apply::Args),
     /// The paper's parameter extraction: which origin coordinates are identifiable.
@@ -89,6 +91,7 @@ fn main() {
     let result = match cli.command {
         Command::Info(a) => cmd::info::run(a),
         Command::Fk(a) => cmd::fk::run(a),
+        Command::Torques(a) => cmd::torques::run(a),
         Command::Apply(a) => cmd::apply::run(a),
         Command::Params(a) => cmd::params::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),

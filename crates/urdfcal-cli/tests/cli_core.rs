@@ -18,6 +18,8 @@ mod helpers;
 mod info;
 #[path = "cli_core/outputs.rs"]
 mod outputs;
+#[path = "cli_core/torques.rs"]
+mod torques;
 
 use helpers::*;
 use predicates::prelude::*;

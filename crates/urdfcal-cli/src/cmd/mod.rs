@@ -11,4 +11,5 @@ pub mod model_print;
 pub mod params;
 pub mod simulate;
 pub mod study;
+pub mod torques;
 pub mod validate;

@@ -149,11 +149,12 @@ impl MassModel {
                     .child_joints(name)
                     .filter(|j| !(name == cl.name && Some(j.child.as_str()) == next))
                     .collect();
-                children.reverse();
-                for j in children {
+                for j in &children {
                     if j.kind != JointKind::Fixed {
                         held.push((j.name.clone(), j.kind));
                     }
+                }
+                for j in children.into_iter().rev() {
                     stack.push((j.child.as_str(), from_chain * j.origin.isometry()));
                 }
             }
