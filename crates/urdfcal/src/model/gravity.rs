@@ -145,7 +145,7 @@ impl MassModel {
                     }),
                     None => massless.push(name.to_string()),
                 }
-                let mut children: Vec<_> = urdf
+                let children: Vec<_> = urdf
                     .child_joints(name)
                     .filter(|j| !(name == cl.name && Some(j.child.as_str()) == next))
                     .collect();

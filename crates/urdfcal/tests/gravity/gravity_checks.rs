@@ -239,7 +239,7 @@ fn planar_two_link_arm_closed_form() {
         (0.0, 0.0),
         (0.3, -1.1),
         (-2.0, 0.5),
-        (1.5707963267948966, 0.0),
+        (std::f64::consts::FRAC_PI_2, 0.0),
     ] {
         let tau = gravity_torques(
             &urdf,
