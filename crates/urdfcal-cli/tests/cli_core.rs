@@ -5,6 +5,7 @@
 //!
 //! Independent references: the Pinocchio golden forward kinematics
 //! (`crates/urdfcal/tests/data/golden_fk_*.json`, see that folder's README) for `fk`,
+//! Pinocchio's generalized gravity (`golden_gravity.json`) for `torques`,
 //! and the URDF texts themselves (attributes read with plain string search) for `info`
 //! and `apply`. Exit codes: 0 success, 2 bad usage or input, 1 internal failure.
 
@@ -33,7 +34,7 @@ fn help_and_version_exit_0() {
             .and(contains("info"))
             .and(contains("apply")),
     );
-    for cmd in ["info", "fk", "apply"] {
+    for cmd in ["info", "fk", "apply", "torques"] {
         urdfcal()
             .args([cmd, "--help"])
             .assert()
