@@ -20,6 +20,8 @@
 //! 9. [`report`]: error statistics, the noise floor, information → covariance → bound.
 //! 10. [`mod@calibrate`]: the top layer: one calibration (dispatch to the stages), every
 //!     method on one data set, studies over simulations, the JSON report.
+//! 11. [`plan`]: planning a campaign: the joint vectors that identify the parameters
+//!     best (D-optimal, O4) and the axis method's sweep schedule.
 //!
 //! Each stage imports only from the stages above it. A dependable SVD (nalgebra 0.34's
 //! is not) and the spelling of option values are private helpers.
@@ -56,6 +58,7 @@ mod linalg;
 pub mod model;
 mod names;
 pub mod params;
+pub mod plan;
 pub mod problem;
 pub mod report;
 pub mod robots;
