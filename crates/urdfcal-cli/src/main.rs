@@ -52,6 +52,9 @@ enum Command {
     Study(cmd::study::Args),
     /// Every method on the same data, with the noise floor and the bound.
     Compare(cmd::compare::Args),
+    /// Plan a campaign: the joint vectors that identify the parameters best, or the
+    /// axis method's sweep schedule.
+    Plan(cmd::plan::Args),
 }
 
 /// The command line, with negative numbers taken as option values (`--noise-mm -1` is
@@ -98,6 +101,7 @@ fn main() {
         Command::Demo(a) => cmd::demo::run(a),
         Command::Study(a) => cmd::study::run(a),
         Command::Compare(a) => cmd::compare::run(a),
+        Command::Plan(a) => cmd::plan::run(a),
     };
     if let Err(e) = result {
         std::process::exit(e.report());

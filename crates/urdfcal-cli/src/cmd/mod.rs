@@ -9,6 +9,7 @@ pub mod fk;
 pub mod info;
 pub mod model_print;
 pub mod params;
+pub mod plan;
 pub mod simulate;
 pub mod study;
 pub mod validate;
