@@ -3,7 +3,7 @@
 //! Table 3 truth), `lm` over positions, orientations and tool. Seeded; run with
 //!
 //! ```text
-//! cargo run --release -p urdfcal --example plan_study [-- N DRAWS CANDIDATES SIGMA_MM SEED CRITERION]
+//! cargo run -p urdfcal --example plan_study [-- N DRAWS CANDIDATES SIGMA_MM SEED CRITERION]
 //! ```
 //!
 //! (defaults 40 poses, 20 noise draws, 2000 candidates, σ 1 mm, seed 1, criterion d).
