@@ -9,6 +9,7 @@ mod cmd;
 mod common;
 mod input;
 mod json;
+mod progress;
 mod table;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
@@ -24,6 +25,9 @@ use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
                   JSON; millimetres and degrees only in printed tables."
 )]
 struct Cli {
+    /// No progress bars (they are drawn on stderr only when it is a terminal).
+    #[arg(long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -86,6 +90,7 @@ fn main() {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     let cli = parse_args();
+    progress::set_quiet(cli.quiet);
     let result = match cli.command {
         Command::Info(a) => cmd::info::run(a),
         Command::Fk(a) => cmd::fk::run(a),

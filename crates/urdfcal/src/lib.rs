@@ -20,6 +20,8 @@
 //! 9. [`report`]: error statistics, the noise floor, information → covariance → bound.
 //! 10. [`mod@calibrate`]: the top layer: one calibration (dispatch to the stages), every
 //!     method on one data set, studies over simulations, the JSON report.
+//! 11. [`export`]: the result as text for people and robot descriptions: a Markdown
+//!     summary, xacro properties, YAML.
 //!
 //! Each stage imports only from the stages above it. A dependable SVD (nalgebra 0.34's
 //! is not) and the spelling of option values are private helpers.
@@ -52,6 +54,7 @@ pub mod axis;
 pub mod calibrate;
 pub mod data;
 pub mod estimate;
+pub mod export;
 mod linalg;
 pub mod model;
 mod names;

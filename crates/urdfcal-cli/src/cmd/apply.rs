@@ -22,6 +22,8 @@ pub struct Args {
     /// original is kept as FILE.bak, or FILE.bak.1, FILE.bak.2, ... if that exists.
     #[arg(long)]
     in_place: bool,
+    #[command(flatten)]
+    forms: crate::cmd::export::DescriptionArgs,
 }
 
 pub fn run(a: Args) -> CliResult {
@@ -29,6 +31,8 @@ pub fn run(a: Args) -> CliResult {
         .input("--urdf", a.urdf.as_deref())
         .input("--corrections", Some(&a.corrections))
         .output("--out", Some(&a.out))
+        .output("--xacro-properties", a.forms.xacro_properties.as_deref())
+        .output("--yaml", a.forms.yaml.as_deref())
         .in_place("--out", "--urdf", a.in_place)
         .check()?;
     let urdf = match &a.urdf {
@@ -64,11 +68,19 @@ pub fn run(a: Args) -> CliResult {
     }
     let edits = corr.edits(&urdf)?;
     let out = patch(&urdf, &edits)?;
-    write_all(&[Output {
+    let forms = a.forms.texts(&edits, &urdf.file_name)?;
+    let mut outputs = vec![Output {
         path: &a.out,
         bytes: out.as_bytes(),
         in_place: files.is_in_place("--out"),
-    }])?;
+    }];
+    outputs.extend(forms.iter().map(|(p, text)| Output {
+        path: p,
+        bytes: text.as_bytes(),
+        in_place: false,
+    }));
+    // The URDF and the other forms together, or none.
+    write_all(&outputs)?;
     eprintln!(
         "wrote {} ({} joint origin(s) corrected)",
         a.out.display(),

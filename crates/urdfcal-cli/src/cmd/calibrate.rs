@@ -1,6 +1,7 @@
 //! `urdfcal calibrate`: identify the robot's geometry from measurements and write the
 //! corrected URDF and a JSON report.
 
+use crate::cmd::export::DescriptionArgs;
 use crate::common::{choices, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
 use crate::input::{read_poses, read_sweeps, warn_skipped, AxisArgs, InputArgs};
 use crate::table::Table;
@@ -186,6 +187,12 @@ pub struct Args {
     /// Print the JSON report on stdout instead of tables.
     #[arg(long)]
     json: bool,
+    /// Also write a Markdown summary for issues and pull requests: the verdict in one
+    /// line, the error table and the changed parameters (mm, mrad).
+    #[arg(long, value_name = "FILE.md")]
+    markdown: Option<PathBuf>,
+    #[command(flatten)]
+    forms: DescriptionArgs,
     /// Write the URDF and the report of a fit that is not usable (its residuals far
     /// above the noise); the exit code is still 3.
     #[arg(long)]
@@ -200,6 +207,9 @@ pub fn run(a: Args) -> CliResult {
         .input("--validate", a.validate.as_deref())
         .output("--out", Some(&a.out))
         .output("--report", a.report.as_deref())
+        .output("--markdown", a.markdown.as_deref())
+        .output("--xacro-properties", a.forms.xacro_properties.as_deref())
+        .output("--yaml", a.forms.yaml.as_deref())
         .in_place("--out", "--urdf", a.in_place)
         .check()?;
     let r = a.robot.load()?;
@@ -313,6 +323,16 @@ pub fn run(a: Args) -> CliResult {
                 in_place: false,
             });
         }
+        let md = a
+            .markdown
+            .as_ref()
+            .map(|p| (p, urdfcal::export::calibration_markdown(&report)));
+        let forms = a.forms.texts(&edits, &r.urdf.file_name)?;
+        outputs.extend(md.iter().chain(&forms).map(|(p, text)| Output {
+            path: p,
+            bytes: text.as_bytes(),
+            in_place: false,
+        }));
         write_all(&outputs)?;
     }
     // Skipped sweep groups and questionable axis fits (e.g. regression planes that are

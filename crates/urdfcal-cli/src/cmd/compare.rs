@@ -1,11 +1,11 @@
 //! `urdfcal compare`: every method on the same data, a table like the paper's Table 6.
 
-use crate::common::{CliError, CliResult, RobotArgs, ToolArgs};
+use crate::common::{write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
 use crate::input::{read_poses, read_sweeps, warn_skipped, AxisArgs, InputArgs};
 use crate::table::Table;
 use serde_json::json;
 use std::path::PathBuf;
-use urdfcal::calibrate::compare::{all_methods, compare, CompareData};
+use urdfcal::calibrate::compare::{all_methods, compare_with_progress, CompareData};
 use urdfcal::report::{noise_floor_mean, ErrorStats};
 
 #[derive(clap::Args)]
@@ -33,9 +33,20 @@ pub struct Args {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Also write a Markdown summary (verdict, table, failures) for issues and pull
+    /// requests.
+    #[arg(long, value_name = "FILE.md")]
+    markdown: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> CliResult {
+    Files::new()
+        .input("--urdf", a.robot.urdf.as_deref())
+        .input("--poses", Some(&a.poses))
+        .input("--validate", Some(&a.validate))
+        .input("--sweeps", a.sweeps.as_deref())
+        .output("--markdown", a.markdown.as_deref())
+        .check()?;
     let r = a.robot.load()?;
     let chain = &r.chain;
     let read = a.input.options(Some(chain))?;
@@ -52,7 +63,8 @@ pub fn run(a: Args) -> CliResult {
     for m in &mut methods {
         a.axis.apply(&mut m.opts.axis)?;
     }
-    let c = compare(
+    let bar = crate::progress::bar(methods.len(), "methods");
+    let c = compare_with_progress(
         chain,
         &nominal,
         &CompareData {
@@ -63,7 +75,9 @@ pub fn run(a: Args) -> CliResult {
             sigma_m: sigma,
         },
         &methods,
+        &|done, _| bar.set_position(done as u64),
     );
+    bar.finish_and_clear();
     // The sweep groups skipped by the axis fit (the same for every method that fits
     // them): once.
     if let (Some(s), Some(cal)) = (
@@ -102,6 +116,28 @@ pub fn run(a: Args) -> CliResult {
             "note: no --sweeps: the methods that use them were skipped ({})",
             c.skipped.join(", ")
         );
+    }
+    // A summary is written when some method produced a result (else exit 2, nothing written).
+    if let Some(p) = a
+        .markdown
+        .as_ref()
+        .filter(|_| c.methods.iter().any(|m| m.result.is_ok()))
+    {
+        let md = urdfcal::export::comparison_markdown(
+            &c,
+            &urdfcal::export::CompareSummaryInput {
+                identify_file: poses.file(),
+                n_identify: poses.len(),
+                validate_file: validate.file(),
+                n_validate: validate.len(),
+                noise_floor_m: floor,
+            },
+        );
+        write_all(&[Output {
+            path: p,
+            bytes: md.as_bytes(),
+            in_place: false,
+        }])?;
     }
     if a.json {
         let out = json!({

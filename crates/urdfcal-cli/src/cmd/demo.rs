@@ -4,7 +4,6 @@
 use crate::cmd::simulate::{write_simulation, SimArgs};
 use crate::common::{CliError, CliResult, RobotArgs, ToolArgs};
 use crate::table::Table;
-use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use urdfcal::calibrate::compare::{all_methods, MethodId, MethodSpec};
@@ -82,11 +81,7 @@ pub fn run(a: Args) -> CliResult {
     );
     print!("{}", single_table(&trial, sigma));
     if a.trials > 1 {
-        let bar = ProgressBar::new(a.trials as u64);
-        bar.set_style(
-            ProgressStyle::with_template("{bar:40} {pos}/{len} trials {elapsed}")
-                .expect("template"),
-        );
+        let bar = crate::progress::bar(a.trials, "trials");
         let trials = run_trials(
             |_| sim::paper_robot(&urdfcal::urdf::Urdf::baxter(), false),
             &sim_args.options()?,

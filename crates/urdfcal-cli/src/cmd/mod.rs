@@ -5,6 +5,7 @@ pub mod axes;
 pub mod calibrate;
 pub mod compare;
 pub mod demo;
+pub mod export;
 pub mod fk;
 pub mod info;
 pub mod model_print;

@@ -3,7 +3,6 @@
 use crate::cmd::simulate::SimArgs;
 use crate::common::{CliError, CliResult, RobotArgs, ToolArgs};
 use crate::table::Table;
-use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use urdfcal::calibrate::compare::all_methods;
 use urdfcal::calibrate::study::{median_band, run_trials, Trial};
@@ -36,14 +35,7 @@ pub fn run(a: Args) -> CliResult {
     let methods = all_methods(sigma);
     // Check the set-up once, with a clear error, before starting the trials.
     let _ = a.sim.run(&a.robot, &a.tool)?;
-    let bar = ProgressBar::new(a.trials as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} trials {elapsed} (eta {eta})")
-            .expect("template"),
-    );
-    if a.json {
-        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-    }
+    let bar = crate::progress::bar(a.trials, "trials");
     let scenario = a.sim.scenario();
     let urdf = a.robot.load_urdf()?;
     let (base, tip) = a.robot.chain_ends(&urdf)?;

@@ -226,13 +226,26 @@ pub fn compare(
     data: &CompareData<'_>,
     methods: &[MethodSpec],
 ) -> Comparison {
+    compare_with_progress(chain, nominal, data, methods, &|_, _| {})
+}
+
+/// [`compare`], calling `progress(done, total)` after each method (skipped ones too),
+/// `total = methods.len()`.
+pub fn compare_with_progress(
+    chain: &Chain,
+    nominal: &Params,
+    data: &CompareData<'_>,
+    methods: &[MethodSpec],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Comparison {
     let validate = data.validate;
     let before = PoseErrors::of(&chain.kinematics(nominal.as_slice()), validate).summary();
     let mut outcomes = Vec::new();
     let mut skipped = Vec::new();
-    for m in methods {
+    for (k, m) in methods.iter().enumerate() {
         if m.uses_sweeps() && data.sweeps.is_none() {
             skipped.push(m.name.clone());
+            progress(k + 1, methods.len());
             continue;
         }
         let result =
@@ -245,6 +258,7 @@ pub fn compare(
             name: m.name.clone(),
             result,
         });
+        progress(k + 1, methods.len());
     }
     let at = data.truth.unwrap_or(nominal);
     let positions = paper_scheme(chain).identifiable;
