@@ -192,7 +192,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE.md")]
     markdown: Option<PathBuf>,
     #[command(flatten)]
-    forms: DescriptionArgs,
+    forms: Box<DescriptionArgs>,
     /// Write the URDF and the report of a fit that is not usable (its residuals far
     /// above the noise); the exit code is still 3.
     #[arg(long)]
