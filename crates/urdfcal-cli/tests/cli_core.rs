@@ -10,6 +10,8 @@
 
 #[path = "cli_core/apply.rs"]
 mod apply;
+#[path = "cli_core/export.rs"]
+mod export;
 #[path = "cli_core/fk.rs"]
 mod fk;
 #[path = "cli_core/helpers.rs"]
