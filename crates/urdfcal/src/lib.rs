@@ -22,6 +22,8 @@
 //!     method on one data set, studies over simulations, the JSON report.
 //! 11. [`plan`]: planning a campaign: the joint vectors that identify the parameters
 //!     best (D-optimal, O4) and the axis method's sweep schedule.
+//! 12. [`export`]: the result as text for people and robot descriptions: a Markdown
+//!     summary, xacro properties, YAML.
 //!
 //! Each stage imports only from the stages above it. A dependable SVD (nalgebra 0.34's
 //! is not) and the spelling of option values are private helpers.
@@ -54,6 +56,7 @@ pub mod axis;
 pub mod calibrate;
 pub mod data;
 pub mod estimate;
+pub mod export;
 mod linalg;
 pub mod model;
 mod names;
