@@ -52,3 +52,18 @@ fn nested_entities_are_refused_quickly() {
     assert!(t.elapsed().as_secs_f64() < 1.0);
     assert!(e.starts_with("t.urdf:"), "{e}");
 }
+
+/// Found by the corrections fuzzer (seed 13, 40 s on a quiet machine): an rpy of
+/// `1.5707963265` is written with 9 decimals as `1.570796327`, 5e-10 away, which the
+/// invariant's tolerance refused by the f64 rounding of the difference. The file is in
+/// the corpus (`rounding_ninth_decimal.json`); here its check must accept it.
+#[test]
+fn regression_rounding_at_the_ninth_decimal() {
+    let bytes = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fuzz_corpus/corrections/rounding_ninth_decimal.json"
+    ))
+    .unwrap();
+    let v = (super::targets::CORRECTIONS.check)(&bytes);
+    assert!(matches!(v, Ok(super::engine::Verdict::Accepted)), "{v:?}");
+}

@@ -355,7 +355,12 @@ pub fn same_except_origins(u: &Urdf, re: &Urdf, edits: &[OriginEdit]) -> Result<
             .map_or(a.origin, |e| e.origin);
         let dx = (b.origin.xyz - want.xyz).amax();
         let dr = (b.origin.rpy - want.rpy).amax();
-        if !(dx <= KEEP_TOLERANCE * (1.0 + 1e-9) && dr <= KEEP_TOLERANCE * (1.0 + 1e-9)) {
+        // The written decimals round by at most KEEP_TOLERANCE; the difference of two
+        // f64 near `v` carries a few ulps of `v` on top (1.570796327 - 1.5707963265 is
+        // 5e-10 + 3e-16: `regression_rounding_at_the_ninth_decimal`).
+        let tol =
+            |v: &nalgebra::Vector3<f64>| KEEP_TOLERANCE + 8.0 * f64::EPSILON * v.amax().max(1.0);
+        if !(dx <= tol(&want.xyz) && dr <= tol(&want.rpy)) {
             return Err(format!(
                 "joint '{}': re-read origin {:?}, expected {:?}",
                 a.name, b.origin, want
