@@ -140,6 +140,26 @@ impl From<urdfcal::data::DataError> for CliError {
 
 pub type CliResult<T = ()> = Result<T, CliError>;
 
+/// `bytes` to `out` (atomically, as [`write_all`]) or, without `--out`, to standard
+/// output; a standard output that cannot be written (a full disk; a closed pipe is
+/// handled by SIGPIPE) is an input error, not a bug of urdfcal.
+pub fn write_or_stdout(out: Option<&Path>, bytes: &[u8]) -> CliResult {
+    match out {
+        Some(path) => write_all(&[Output {
+            path,
+            bytes,
+            in_place: false,
+        }]),
+        None => {
+            use std::io::Write;
+            let mut o = std::io::stdout().lock();
+            o.write_all(bytes)
+                .and_then(|()| o.flush())
+                .map_err(|e| CliError::input(format!("standard output: cannot write: {e}")))
+        }
+    }
+}
+
 /// `--urdf`, `--base`, `--tip`, `--tool`: which robot and which chain.
 #[derive(clap::Args, Debug, Clone)]
 pub struct RobotArgs {

@@ -1,6 +1,6 @@
 //! `urdfcal fk`: forward kinematics of joint vectors from a CSV file.
 
-use crate::common::{write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
+use crate::common::{write_or_stdout, CliResult, Files, RobotArgs, ToolArgs};
 use crate::input::{read_joints, InputArgs};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::PathBuf;
@@ -53,21 +53,5 @@ pub fn run(a: Args) -> CliResult {
         w.write_record(&rec).map_err(anyhow::Error::from)?;
     }
     let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
-    match a.out {
-        Some(path) => write_all(&[Output {
-            path: &path,
-            bytes: &bytes,
-            in_place: false,
-        }])?,
-        None => {
-            // Like a file that cannot be written (a full disk, a closed pipe is handled by
-            // SIGPIPE): not a bug of urdfcal.
-            use std::io::Write;
-            let mut out = std::io::stdout().lock();
-            out.write_all(&bytes)
-                .and_then(|()| out.flush())
-                .map_err(|e| CliError::input(format!("standard output: cannot write: {e}")))?;
-        }
-    }
-    Ok(())
+    write_or_stdout(a.out.as_deref(), &bytes)
 }

@@ -1,7 +1,7 @@
 //! `urdfcal torques`: gravity torques (generalized gravity) of joint vectors from a CSV
 //! file, from the URDF's `<inertial>` masses.
 
-use crate::common::{write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
+use crate::common::{write_or_stdout, CliError, CliResult, Files, RobotArgs, ToolArgs};
 use crate::input::{read_joints, InputArgs};
 use nalgebra::Vector3;
 use std::path::PathBuf;
@@ -136,19 +136,5 @@ pub fn run(a: Args) -> CliResult {
     {
         eprintln!("note: prismatic joints' columns are forces (N)");
     }
-    match a.out {
-        Some(path) => write_all(&[Output {
-            path: &path,
-            bytes: &bytes,
-            in_place: false,
-        }])?,
-        None => {
-            use std::io::Write;
-            let mut out = std::io::stdout().lock();
-            out.write_all(&bytes)
-                .and_then(|()| out.flush())
-                .map_err(|e| CliError::input(format!("standard output: cannot write: {e}")))?;
-        }
-    }
-    Ok(())
+    write_or_stdout(a.out.as_deref(), &bytes)
 }

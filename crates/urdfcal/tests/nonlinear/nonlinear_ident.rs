@@ -185,12 +185,14 @@ fn too_few_poses_is_an_error_that_names_the_rank() {
     ));
 }
 
-/// Single-joint sweeps from the zero pose (three joints, twelve poses each, 36 in
-/// all, as issue 8 met them): more equations than the rank they reach, but a lower rank than
-/// the model allows. What they cannot see is fixed and listed, the rest fitted: the
-/// noise-free poses are reproduced to 1e-9.
-#[test]
-fn sweep_poses_fix_what_they_cannot_see_and_fit_the_rest() {
+/// Noise-free single-joint sweeps from the zero pose of the first `joints` joints of
+/// Baxter's left arm (a perturbed truth), `steps` poses each from -0.6 rad by `step`:
+/// the chain, its nominal parameters and the poses.
+fn zero_pose_sweeps(
+    joints: usize,
+    steps: usize,
+    step: f64,
+) -> (Chain, urdfcal::model::Params, urdfcal::data::PoseSet) {
     let chain = Chain::baxter_left_arm();
     let nominal = chain.nominal_params(v3(0.03, 0.04, 0.1));
     let mut truth = nominal.clone();
@@ -204,12 +206,10 @@ fn sweep_poses_fix_what_they_cannot_see_and_fit_the_rest() {
     let dof = chain.dof();
     let mut q = Vec::new();
     let mut measured = Vec::new();
-    // Single-joint sweeps of the first six joints, six steps each (36 poses); the last
-    // joint never moves. (Three joints swept reach only 15 of 31: refused, below.)
-    for j in 0..6 {
-        for k in 0..6 {
+    for j in 0..joints {
+        for k in 0..steps {
             let mut v = vec![0.0; dof];
-            v[j] = -0.6 + 0.24 * k as f64;
+            v[j] = -0.6 + step * k as f64;
             measured.push(kin.tool_position(&v));
             q.extend_from_slice(&v);
         }
@@ -220,6 +220,16 @@ fn sweep_poses_fix_what_they_cannot_see_and_fit_the_rest() {
         q,
     );
     poses.measured_mut().copy_from_slice(&measured);
+    (chain, nominal, poses)
+}
+
+/// Single-joint sweeps from the zero pose (six joints, six poses each, 36 in all, as
+/// issue 8 met them; the last joint never moves): more equations than the rank they reach, but a lower rank than
+/// the model allows. What they cannot see is fixed and listed, the rest fitted: the
+/// noise-free poses are reproduced to 1e-9.
+#[test]
+fn sweep_poses_fix_what_they_cannot_see_and_fit_the_rest() {
+    let (chain, nominal, poses) = zero_pose_sweeps(6, 6, 0.24);
     let groups = [Group::Positions, Group::Orientations, Group::Tool];
     for method in [
         urdfcal::calibrate::Method::Lm,
@@ -258,35 +268,7 @@ fn sweep_poses_fix_what_they_cannot_see_and_fit_the_rest() {
 /// naming the file and what to measure.
 #[test]
 fn sweeps_of_three_joints_see_too_little_and_are_refused() {
-    let chain = Chain::baxter_left_arm();
-    let nominal = chain.nominal_params(v3(0.03, 0.04, 0.1));
-    let mut truth = nominal.clone();
-    for j in 0..chain.dof() {
-        let t = truth.origin(j) + v3(0.002, -0.001, 0.0015);
-        truth.set_origin(j, &t);
-    }
-    let t = truth.tool() + v3(0.002, -0.001, 0.003);
-    truth.set_tool(&t);
-    let kin = chain.kinematics(truth.as_slice());
-    let dof = chain.dof();
-    let mut q = Vec::new();
-    let mut measured = Vec::new();
-    // Single-joint sweeps of the first six joints, six steps each (36 poses); the last
-    // joint never moves. (Three joints swept reach only 15 of 31: refused, below.)
-    for j in 0..3 {
-        for k in 0..12 {
-            let mut v = vec![0.0; dof];
-            v[j] = -0.6 + 0.1 * k as f64;
-            measured.push(kin.tool_position(&v));
-            q.extend_from_slice(&v);
-        }
-    }
-    let mut poses = urdfcal::data::PoseSet::unmeasured(
-        "sweeps.csv",
-        chain.joint_names().iter().map(|s| s.to_string()).collect(),
-        q,
-    );
-    poses.measured_mut().copy_from_slice(&measured);
+    let (chain, nominal, poses) = zero_pose_sweeps(3, 12, 0.1);
     let groups = [Group::Positions, Group::Orientations, Group::Tool];
     for method in [
         urdfcal::calibrate::Method::Lm,
