@@ -53,6 +53,7 @@ pub fn run(a: Args) -> CliResult {
         sigma_pos_mm: 0.0,
         sigma_rot_mrad: 0.0,
         seed: a.seed,
+        twin: Default::default(),
     };
     let no_robot = RobotArgs {
         urdf: None,
@@ -68,7 +69,7 @@ pub fn run(a: Args) -> CliResult {
         trial.methods.iter().map(|m| m.result.as_ref().err()),
         "--n-identify",
     )?;
-    write_simulation(&a.out, &s, &sim_args)?;
+    write_simulation(&a.out, &s, &sim_args, None)?;
     let commands = write_method_files(&a.out, &s, &methods, &trial)?;
     println!(
         "The paper's simulation study (Table 3 truth, Baxter left arm base -> {}), seed {}:\n\

@@ -14,4 +14,5 @@ pub mod plan;
 pub mod simulate;
 pub mod study;
 pub mod torques;
+pub mod twin_args;
 pub mod validate;

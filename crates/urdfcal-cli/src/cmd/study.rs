@@ -30,6 +30,14 @@ pub fn run(a: Args) -> CliResult {
     if a.trials == 0 {
         return Err(CliError::input("--trials must be at least 1, got 0"));
     }
+    if a.sim.scenario == ScenarioKind::PaperExperiment {
+        // The twin's study over seeds compares compliance models, which the estimators
+        // do not have yet (issue 9 item 5).
+        return Err(CliError::with_hint(
+            "study does not run the paper-experiment twin yet",
+            "simulate it per seed (urdfcal simulate --scenario paper-experiment --seed N) and run compare on each",
+        ));
+    }
     let opts = a.sim.options()?;
     let sigma = opts.noise_m;
     let methods = all_methods(sigma);
@@ -40,13 +48,18 @@ pub fn run(a: Args) -> CliResult {
     let urdf = a.robot.load_urdf()?;
     let (base, tip) = a.robot.chain_ends(&urdf)?;
     let tool = a.tool.point();
-    let robot = |seed: u64| match scenario {
-        Scenario::PaperTable3 => sim::paper_robot(&Urdf::baxter(), false),
-        Scenario::PaperTable1 => sim::paper_robot(&Urdf::baxter(), true),
-        Scenario::Random {
-            sigma_pos_m,
-            sigma_rot_rad,
-        } => sim::random_robot(&urdf, &base, &tip, tool, sigma_pos_m, sigma_rot_rad, seed),
+    let (frame_xyz, frame_rpy) = a.sim.twin.tracker_frame(false);
+    let robot = |seed: u64| {
+        match scenario {
+            Scenario::PaperTable3 => sim::paper_robot(&Urdf::baxter(), false),
+            Scenario::PaperTable1 => sim::paper_robot(&Urdf::baxter(), true),
+            Scenario::PaperExperiment => sim::twin::paper_experiment_robot(&Urdf::baxter()),
+            Scenario::Random {
+                sigma_pos_m,
+                sigma_rot_rad,
+            } => sim::random_robot(&urdf, &base, &tip, tool, sigma_pos_m, sigma_rot_rad, seed),
+        }
+        .map(|r| sim::twin::with_tracker_frame(r, &frame_xyz, &frame_rpy))
     };
     let trials = run_trials(robot, &opts, &methods, a.sim.seed, a.trials, || bar.inc(1))?;
     bar.finish_and_clear();

@@ -46,6 +46,7 @@ mod result;
 mod run;
 pub mod select;
 pub mod study;
+pub mod twin;
 pub mod verdict;
 
 pub use crate::axis::{JointAxis, SweepFit};

@@ -18,6 +18,7 @@
 
 pub mod paper;
 mod sample;
+pub mod twin;
 
 pub use sample::{joint_ranges, sample_poses, sample_poses_within, sample_sweeps, uniform_joints};
 
@@ -36,6 +37,9 @@ pub enum Scenario {
     PaperTable3,
     /// Table 3 plus the paper's Table 1 orientations (its rpy, as printed) in the truth.
     PaperTable1,
+    /// The digital twin of the paper's laser-tracker experiment ([`twin`]): Table 5's
+    /// corrected positions and Table 1's orientations, with the twin's effects.
+    PaperExperiment,
     /// Gaussian perturbations of every origin translation (σ metres), orientation error
     /// (σ radians) and the tool point (σ metres) of the chosen chain.
     Random {
@@ -52,6 +56,7 @@ impl Scenario {
         match self {
             Scenario::PaperTable3 => ScenarioKind::PaperTable3,
             Scenario::PaperTable1 => ScenarioKind::PaperTable1,
+            Scenario::PaperExperiment => ScenarioKind::PaperExperiment,
             Scenario::Random { .. } => ScenarioKind::Random,
         }
     }
@@ -64,15 +69,18 @@ pub enum ScenarioKind {
     PaperTable3,
     /// [`Scenario::PaperTable1`].
     PaperTable1,
+    /// [`Scenario::PaperExperiment`].
+    PaperExperiment,
     /// [`Scenario::Random`].
     Random,
 }
 
 impl ScenarioKind {
     /// Every kind.
-    pub const ALL: [ScenarioKind; 3] = [
+    pub const ALL: [ScenarioKind; 4] = [
         ScenarioKind::PaperTable3,
         ScenarioKind::PaperTable1,
+        ScenarioKind::PaperExperiment,
         ScenarioKind::Random,
     ];
 
@@ -81,6 +89,7 @@ impl ScenarioKind {
         match self {
             ScenarioKind::PaperTable3 => "paper-table3",
             ScenarioKind::PaperTable1 => "paper-table1",
+            ScenarioKind::PaperExperiment => "paper-experiment",
             ScenarioKind::Random => "random",
         }
     }
@@ -93,6 +102,9 @@ impl ScenarioKind {
             }
             ScenarioKind::PaperTable1 => {
                 "Table 3 plus the paper's Table 1 orientations in the truth"
+            }
+            ScenarioKind::PaperExperiment => {
+                "The twin of the paper's experiment: Table 5 + Table 1 truth, compliance, backlash, quantisation, jitter, tracker noise (--effects)"
             }
             ScenarioKind::Random => {
                 "Random perturbations of the chosen chain (--sigma-pos-mm, --sigma-rot-mrad)"

@@ -1,0 +1,5 @@
+//! The digital twin of the paper's experiment (`sim::twin`): reproducibility, each
+//! effect on its own, the tracker frame, and the tuned Table 6.
+
+#[path = "twin/twin_effects.rs"]
+mod twin_effects;
