@@ -30,6 +30,11 @@ pub struct Args {
     input: InputArgs,
     #[command(flatten)]
     axis: AxisArgs,
+    /// The truth.json of `urdfcal simulate`: the bounds are evaluated at its true
+    /// parameters; for the twin (`--scenario paper-experiment`) the paper's Table 6 rows
+    /// are run and printed next to the paper's figures, with the full model's bound.
+    #[arg(long, value_name = "truth.json")]
+    truth: Option<PathBuf>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -45,6 +50,7 @@ pub fn run(a: Args) -> CliResult {
         .input("--poses", Some(&a.poses))
         .input("--validate", Some(&a.validate))
         .input("--sweeps", a.sweeps.as_deref())
+        .input("--truth", a.truth.as_deref())
         .output("--markdown", a.markdown.as_deref())
         .check()?;
     let r = a.robot.load()?;
@@ -59,7 +65,29 @@ pub fn run(a: Args) -> CliResult {
         .transpose()?;
     let sigma = urdfcal::data::sigma_floored(crate::checks::sigma_mm("--sigma-mm", a.sigma_mm)?);
     let nominal = chain.nominal_params(a.tool.point());
-    let mut methods = all_methods(sigma);
+    let truth = a
+        .truth
+        .as_ref()
+        .map(|p| super::twin_truth::read(p, chain))
+        .transpose()?;
+    let twin = truth.as_ref().and_then(|t| t.twin.as_ref());
+    // On the twin: the paper's Table 6 rows (and their figures), then urdfcal's.
+    let twin_methods = twin.map(|_| urdfcal::calibrate::twin::twin_methods(sigma));
+    let mut methods = match &twin_methods {
+        Some(t) => t.iter().map(|m| m.spec.clone()).collect(),
+        None => all_methods(sigma),
+    };
+    let paper_of = |name: &str| -> Option<f64> {
+        if name == "nominal model" {
+            return twin.and(urdfcal::calibrate::twin::table6("nominal model").map(|r| r.mean_mm));
+        }
+        twin_methods
+            .as_ref()?
+            .iter()
+            .find(|m| m.spec.name == name)?
+            .paper
+            .map(|r| r.mean_mm)
+    };
     for m in &mut methods {
         a.axis.apply(&mut m.opts.axis)?;
     }
@@ -71,7 +99,7 @@ pub fn run(a: Args) -> CliResult {
             identify: &poses,
             validate: &validate,
             sweeps: sweeps.as_ref(),
-            truth: None,
+            truth: truth.as_ref().map(|t| &t.params),
             sigma_m: sigma,
         },
         &methods,
@@ -101,6 +129,10 @@ pub fn run(a: Args) -> CliResult {
         });
     }
     let (bound, lm_bound) = (c.bound, c.nonlinear_bound);
+    let full_bound = match (&truth, twin) {
+        (Some(t), Some(tw)) => full_bound(&r, &t.params, tw, &c, &poses, &validate, sigma)?,
+        _ => None,
+    };
     // The noise floor of the validation poses, each with its σ (the file's, else
     // --sigma-mm).
     let floor = if validate.is_empty() {
@@ -147,11 +179,14 @@ pub fn run(a: Args) -> CliResult {
             "bound_lm_parameter_count": c.nonlinear_bound_params,
             "bound": bound,
             "bound_lm_parameters": lm_bound,
+            "bound_full_model": full_bound,
+            "twin": twin.is_some(),
             "methods": rows.iter().map(|(n, s, t)| json!({
                 "name": n,
                 "vs_measured": s.as_ref().ok(),
                 "vs_truth": t,
                 "error": s.as_ref().err(),
+                "paper_mean_m": paper_of(n).map(|x| x * 1e-3),
             })).collect::<Vec<_>>(),
         });
         println!("{}", serde_json::to_string_pretty(&out).expect("json"));
@@ -164,6 +199,11 @@ pub fn run(a: Args) -> CliResult {
         "max",
         "std",
         "mean vs truth",
+        if twin.is_some() {
+            "paper (Table 6)"
+        } else {
+            ""
+        },
     ]);
     let mut failures = Vec::new();
     for (n, s, tr) in &rows {
@@ -174,6 +214,7 @@ pub fn run(a: Args) -> CliResult {
                 mm(s.max_m),
                 mm(s.std_m),
                 tr.map(|x| mm(x.mean_m)).unwrap_or_default(),
+                paper_of(n).map(|x| format!("{x:.3}")).unwrap_or_default(),
             ]),
             Err(e) => {
                 t.row([n.clone(), "failed".to_string()]);
@@ -192,6 +233,10 @@ pub fn run(a: Args) -> CliResult {
             format!("estimation bound ({} paper positions)", c.bound_params),
             bound,
         ),
+        (
+            "bound of the full model (+ compliance, joint noise)".to_string(),
+            full_bound,
+        ),
     ] {
         let Some(b) = b else { continue };
         t.row([
@@ -200,6 +245,7 @@ pub fn run(a: Args) -> CliResult {
             "".into(),
             "".into(),
             mm(b.vs_truth_mean_m),
+            "".into(),
         ]);
     }
     println!(
@@ -214,6 +260,64 @@ pub fn run(a: Args) -> CliResult {
         eprintln!("note: {f}");
     }
     all_failed(&c)
+}
+
+/// The full model's bound on the twin ([`urdfcal::report::full_model`]): the geometry
+/// the first `lm` estimated plus the compliance of every joint that carries gravity
+/// torque (when the twin simulated compliance), with the twin's joint-side noise.
+fn full_bound(
+    robot: &crate::common::Robot,
+    truth: &urdfcal::model::Params,
+    twin: &super::twin_truth::TwinPart,
+    c: &urdfcal::calibrate::compare::Comparison,
+    identify: &urdfcal::data::PoseSet,
+    validate: &urdfcal::data::PoseSet,
+    sigma: f64,
+) -> CliResult<Option<urdfcal::report::Bound>> {
+    use urdfcal::calibrate::Method;
+    let Some(kept) = c
+        .methods
+        .iter()
+        .filter_map(|m| m.result.as_ref().ok())
+        .find(|(cal, _)| cal.method == Method::Lm)
+        .map(|(cal, _)| cal.estimated.clone())
+    else {
+        return Ok(None);
+    };
+    let chain = &robot.chain;
+    let masses = urdfcal::model::MassModel::new(&robot.urdf, chain)
+        .map_err(|e| CliError::input(format!("--urdf: {e}")))?;
+    let mut g = masses
+        .at(chain, truth.as_slice(), twin.gravity, None)
+        .map_err(|e| CliError::input(format!("--truth: {e}")))?;
+    // A joint that carries no gravity torque on these poses has no compliance to see.
+    let mut tau = vec![0.0; chain.dof()];
+    let mut carries = vec![false; chain.dof()];
+    for i in 0..identify.len() {
+        g.torques(identify.joints(i), &mut tau);
+        for (c, t) in carries.iter_mut().zip(&tau) {
+            *c |= t.abs() > 1e-6;
+        }
+    }
+    let compliance: Vec<bool> = carries
+        .iter()
+        .zip(&twin.compliance)
+        .map(|(&c, &v)| c && v > 0.0)
+        .collect();
+    let side = urdfcal::report::JointSide {
+        variance: &twin.variance,
+        compliance: &compliance,
+    };
+    Ok(urdfcal::report::full_model_bound(
+        chain,
+        truth,
+        &kept,
+        &side,
+        &mut |q, out| g.torques(q, out),
+        identify,
+        validate,
+        sigma,
+    ))
 }
 
 /// A comparison in which no method produced a result is a failure (exit 2), with the

@@ -15,4 +15,5 @@ pub mod simulate;
 pub mod study;
 pub mod torques;
 pub mod twin_args;
+pub mod twin_truth;
 pub mod validate;

@@ -18,9 +18,11 @@
 //!   estimator can reach against the truth (against measurements, add σ² I).
 
 mod errors;
+pub mod full_model;
 mod information;
 mod stats;
 
 pub use errors::{ErrorSummary, PoseErrors};
+pub use full_model::{full_model_bound, JointSide};
 pub use information::{estimation_bound, Bound, Covariance, Information, BOUND_RANK_TOL};
 pub use stats::{expected_norm, noise_floor_mean, ErrorStats};
