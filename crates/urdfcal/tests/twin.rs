@@ -3,3 +3,5 @@
 
 #[path = "twin/twin_effects.rs"]
 mod twin_effects;
+#[path = "twin/twin_table6.rs"]
+mod twin_table6;

@@ -215,7 +215,7 @@ pub const DEFAULT_TRACKER_FRAME: [f64; 6] = [1.0e-3, -0.8e-3, 0.5e-3, 0.5e-3, -0
 
 /// Default joint stiffness (N·m/rad) of the twin, s0 … w2: see the README.
 pub const DEFAULT_STIFFNESS_NM_PER_RAD: [f64; 7] =
-    [5500.0, 4200.0, 5500.0, 3200.0, 1400.0, 1400.0, 1400.0];
+    [5000.0, 3800.0, 5000.0, 2900.0, 1300.0, 1300.0, 1300.0];
 
 /// Default gear play (rad) of the twin, s0 … w2: see the README.
 pub const DEFAULT_BACKLASH_RAD: [f64; 7] = [1.0e-3, 1.0e-3, 1.0e-3, 1.0e-3, 1.5e-3, 1.5e-3, 1.5e-3];
@@ -482,6 +482,11 @@ pub fn simulate_twin(
         let mut q_m = Vec::with_capacity(dof);
         for _ in 0..n {
             uniform_joints(&ranges, &mut draw, &mut q_m);
+            // The plain simulator draws its pose noise from this stream: drawn and
+            // dropped, so that the twin visits the same poses as the other scenarios.
+            for _ in 0..3 {
+                let _ = gauss(&mut draw);
+            }
             arm.visit(&q_m, &mut rec, &mut link);
             let p = truth.tool_position(&link);
             let s = twin.tracker_sigma(&(base_from_world * Point3::from(p)).coords);

@@ -1,177 +1,229 @@
-use nalgebra::{Unit, Vector3};
-use urdfcal::axis::orient::{orientations_from_axes, MeasuredAxis};
+//! Each effect of the twin on its own, checked against a recomputation that does not
+//! share the simulator's code (forward kinematics and gravity torques called directly).
+
+use nalgebra::Vector3;
+use urdfcal::model::gravity::gravity_torques;
+use urdfcal::model::Params;
 use urdfcal::sim::twin::*;
-use urdfcal::sim::{paper, SimOptions};
+use urdfcal::sim::{simulate, SimOptions, SimRobot, Simulation};
 use urdfcal::urdf::Urdf;
 
-#[test]
-#[ignore]
-fn explore_truths() {
-    let baxter = Urdf::baxter();
-    let robot = paper_experiment_robot(&baxter).unwrap();
-    let (s, _) = simulate_twin(
-        robot.clone(),
-        &baxter,
-        &SimOptions::default(),
-        &TwinOptions::none(),
+pub fn robot(frame: Option<[f64; 6]>) -> SimRobot {
+    let r = paper_experiment_robot(&Urdf::baxter()).unwrap();
+    let f = frame.unwrap_or([0.0; 6]);
+    with_tracker_frame(
+        r,
+        &Vector3::new(f[0], f[1], f[2]),
+        &Vector3::new(f[3], f[4], f[5]),
     )
-    .unwrap();
-    let chain = &robot.chain;
-    let mean = |p: &urdfcal::model::Params| {
-        let k = chain.kinematics(p.as_slice());
-        let v = &s.validate;
-        (0..v.len())
-            .map(|i| (k.tool_position(v.joints(i)) - v.measured()[i]).norm())
-            .sum::<f64>()
-            / v.len() as f64
-    };
-    println!(
-        "rpy truth: nominal {:.3} mm",
-        mean(&robot.nominal_params) * 1e3
-    );
-    // Axes truth: Table 1 axes at q = 0, signed like the nominal axes.
-    let mut t = robot.true_params.clone();
-    for j in 0..7 {
-        t.set_dphi(j, &Vector3::zeros());
-    }
-    let kin = chain.kinematics(robot.nominal_params.as_slice());
-    let mut frames = Vec::new();
-    kin.world_from_links(&[0.0; 7], &mut frames);
-    let ms: Vec<MeasuredAxis> = (0..7)
-        .map(|j| {
-            let nominal_axis =
-                frames[chain.child_link(j)].rotation * chain.joints()[j].axis.into_inner();
-            let mut a = Vector3::from(paper::TABLE1_AXES[j]);
-            if a.dot(&nominal_axis) < 0.0 {
-                a = -a;
-            }
-            println!(
-                "joint {j}: nominal axis {:?} table1 {:?} angle {:.2} mrad",
-                nominal_axis.as_slice(),
-                a.normalize().as_slice(),
-                a.angle(&nominal_axis) * 1e3
-            );
-            MeasuredAxis {
-                joint: j,
-                direction: Unit::new_normalize(a),
-                q: vec![0.0; 7],
-            }
-        })
-        .collect();
-    orientations_from_axes(chain, &mut t, &ms).unwrap();
-    let mut nom_axes_truth = robot.nominal_params.clone();
-    for j in 0..7 {
-        nom_axes_truth.set_dphi(j, &t.dphi(j));
-    }
-    // errors of nominal against the axes truth = rms of fk differences.
-    let kt = chain.kinematics(t.as_slice());
-    let kn = chain.kinematics(robot.nominal_params.as_slice());
-    let ka = chain.kinematics(nom_axes_truth.as_slice());
-    let kr = chain.kinematics(robot.true_params.as_slice());
-    let v = &s.validate;
-    let m = |a: &urdfcal::model::Kinematics, b: &urdfcal::model::Kinematics| {
-        (0..v.len())
-            .map(|i| (a.tool_position(v.joints(i)) - b.tool_position(v.joints(i))).norm())
-            .sum::<f64>()
-            / v.len() as f64
-            * 1e3
-    };
-    println!(
-        "axes truth: nominal {:.3}, axis-alone {:.3}; rpy-truth vs axes-truth {:.3}",
-        m(&kn, &kt),
-        m(&ka, &kt),
-        m(&kr, &kt)
-    );
-    let mut rpy_axis_alone = robot.nominal_params.clone();
-    for j in 0..7 {
-        rpy_axis_alone.set_dphi(j, &robot.true_params.dphi(j));
-    }
-    let kra = chain.kinematics(rpy_axis_alone.as_slice());
-    println!(
-        "rpy truth: nominal {:.3}, axis-alone {:.3}",
-        m(&kn, &kr),
-        m(&kra, &kr)
-    );
-    for j in 0..7 {
-        println!(
-            "dphi rpy {:?}  axes {:?}",
-            (robot.true_params.dphi(j) * 1e3).as_slice(),
-            (t.dphi(j) * 1e3).as_slice()
-        );
-    }
 }
 
-fn rows(twin: &TwinOptions, frame: [f64; 6], seed: u64) -> Vec<(String, f64)> {
-    use urdfcal::calibrate::compare::{compare, CompareData};
-    use urdfcal::calibrate::twin::twin_methods;
-    let baxter = Urdf::baxter();
-    let robot = paper_experiment_robot(&baxter).unwrap();
-    let robot = with_tracker_frame(
-        robot,
-        &Vector3::new(frame[0], frame[1], frame[2]),
-        &Vector3::new(frame[3], frame[4], frame[5]),
-    );
+pub fn twin(effects: &[Effect], frame: Option<[f64; 6]>, seed: u64) -> Simulation {
     let opts = SimOptions {
         seed,
         ..SimOptions::default()
     };
-    let (s, _) = simulate_twin(robot, &baxter, &opts, twin).unwrap();
-    let methods: Vec<_> = twin_methods(1e-3).into_iter().map(|m| m.spec).collect();
-    let c = compare(
-        &s.robot.chain,
-        &s.robot.nominal_params,
-        &CompareData {
-            identify: &s.identify,
-            validate: &s.validate,
-            sweeps: Some(&s.sweeps),
-            truth: Some(&s.robot.true_params),
-            sigma_m: 1e-3,
-        },
-        &methods,
-    );
-    let mut out = vec![("nominal".to_string(), c.before.vs_measured.mean_m * 1e3)];
-    for m in &c.methods {
-        out.push((
-            m.name.clone(),
-            m.result
-                .as_ref()
-                .map(|(_, s)| s.vs_measured.mean_m * 1e3)
-                .unwrap_or(f64::NAN),
-        ));
+    let t = TwinOptions {
+        effects: effects.to_vec(),
+        ..TwinOptions::default()
+    };
+    simulate_twin(robot(frame), &Urdf::baxter(), &opts, &t)
+        .unwrap()
+        .0
+}
+
+/// The largest distance between the measured points and `fk(link(q_recorded, k))`.
+fn worst(s: &Simulation, link: &dyn Fn(&[f64], usize) -> Vec<f64>) -> f64 {
+    let kin = s.robot.chain.kinematics(s.robot.true_params.as_slice());
+    let mut w: f64 = 0.0;
+    for set in [&s.identify, &s.validate] {
+        for i in 0..set.len() {
+            let p = kin.tool_position(&link(set.joints(i), i));
+            w = w.max((p - set.measured()[i]).norm());
+        }
     }
-    out
+    w
 }
 
 #[test]
-#[ignore]
-fn explore_grid() {
-    let grid: Vec<(f64, f64, f64)> = std::env::var("GRID")
-        .unwrap_or("1,1,1".into())
-        .split(';')
-        .map(|g| {
-            let v: Vec<f64> = g.split(',').map(|x| x.parse().unwrap()).collect();
-            (v[0], v[1], v[2])
-        })
-        .collect();
-    let eff = std::env::var("EFF").unwrap_or("all".into());
-    for (c, b, j) in grid {
-        let mut t = TwinOptions::default();
-        if eff != "all" {
-            t.effects = eff.split(',').map(|e| e.parse().unwrap()).collect();
+fn the_same_seed_gives_the_same_data_and_another_seed_other_data() {
+    let a = twin(&Effect::ALL, None, 3);
+    let b = twin(&Effect::ALL, None, 3);
+    let c = twin(&Effect::ALL, None, 4);
+    assert_eq!(a.identify.measured(), b.identify.measured());
+    assert_eq!(a.validate.measured(), b.validate.measured());
+    assert_eq!(a.sweeps.sweeps, b.sweeps.sweeps);
+    assert_ne!(a.identify.measured(), c.identify.measured());
+}
+
+#[test]
+fn without_effects_and_frame_the_twin_is_the_noise_free_truth() {
+    let s = twin(&[], None, 5);
+    assert_eq!(
+        s.robot.true_params.world_from_base(),
+        nalgebra::Isometry3::identity()
+    );
+    assert!(s.identify.sigma().is_none());
+    // Exactly what the plain simulator gives for the same truth without noise.
+    let plain = simulate(
+        robot(None),
+        &SimOptions {
+            seed: 5,
+            noise_m: 0.0,
+            ..SimOptions::default()
+        },
+    )
+    .unwrap();
+    for (set, p) in [
+        (&s.identify, &plain.identify),
+        (&s.validate, &plain.validate),
+    ] {
+        for i in 0..set.len() {
+            assert_eq!(set.joints(i), p.joints(i));
+            assert!((set.measured()[i] - p.measured()[i]).norm() < 1e-12);
+            assert!((set.measured()[i] - set.truth().unwrap()[i]).norm() < 1e-12);
         }
-        t.compliance = t.compliance.map(|x| x * c);
-        t.backlash_rad = t.backlash_rad.map(|x| x * b);
-        t.jitter_rad = t.jitter_rad.map(|x| x * j);
-        let seed: u64 = std::env::var("SEED")
-            .map(|s| s.parse().unwrap())
-            .unwrap_or(0);
-        let r = rows(&t, DEFAULT_TRACKER_FRAME, seed);
-        println!(
-            "c={c} b={b} j={j}: {}",
-            r.iter()
-                .map(|(n, v)| format!("{}={:.2}", &n[..n.len().min(8)], v))
-                .collect::<Vec<_>>()
-                .join("  ")
-        );
     }
+    assert!(worst(&s, &|q, _| q.to_vec()) < 1e-12);
+}
+
+#[test]
+fn compliance_alone_is_the_sag_of_the_true_gravity_torques_at_the_reading() {
+    let s = twin(&[Effect::Compliance], None, 6);
+    let c = TwinOptions::default().compliance;
+    let u = Urdf::baxter();
+    let sag = |q: &[f64], _: usize| -> Vec<f64> {
+        let g = gravity_torques(
+            &u,
+            &s.robot.chain,
+            s.robot.true_params.as_slice(),
+            q,
+            Vector3::new(0.0, 0.0, -9.81),
+            None,
+        )
+        .unwrap();
+        q.iter()
+            .zip(&g)
+            .zip(&c)
+            .map(|((q, g), c)| q - c * g)
+            .collect()
+    };
+    assert!(worst(&s, &sag) < 1e-12, "{:e}", worst(&s, &sag));
+    // And the effect is there: millimetres, not nothing.
+    let none = worst(&s, &|q, _| q.to_vec());
+    assert!(none > 5e-3, "{none}");
+}
+
+#[test]
+fn quantised_readings_are_multiples_of_the_encoder_step() {
+    let s = twin(&[Effect::Quantisation], None, 7);
+    let plain = twin(&[], None, 7);
+    let step = ENCODER_STEP_RAD;
+    for i in 0..s.identify.len() {
+        for (k, (&q, &qm)) in s
+            .identify
+            .joints(i)
+            .iter()
+            .zip(plain.identify.joints(i))
+            .enumerate()
+        {
+            let n = q / step;
+            assert!((n - n.round()).abs() < 1e-9, "pose {i} joint {k}: {n}");
+            assert!((q - qm).abs() <= 0.5 * step + 1e-15);
+        }
+        // The arm stands at the unquantised angles.
+        assert_eq!(s.identify.measured()[i], plain.identify.measured()[i]);
+    }
+    for (a, b) in s.sweeps.sweeps.iter().zip(&plain.sweeps.sweeps) {
+        assert!(a
+            .q
+            .iter()
+            .all(|q| ((q / step) - (q / step).round()).abs() < 1e-9));
+        assert_eq!(a.points, b.points);
+    }
+}
+
+#[test]
+fn backlash_depends_on_the_direction_the_joint_last_moved() {
+    let s = twin(&[Effect::Backlash], None, 8);
+    let b = TwinOptions::default().backlash_rad;
+    // Within one set, pose k is approached from pose k − 1 (the first from the sweeps or
+    // the other set: skipped).
+    let kin = s.robot.chain.kinematics(s.robot.true_params.as_slice());
+    for set in [&s.identify, &s.validate] {
+        for i in 1..set.len() {
+            let (q, prev) = (set.joints(i), set.joints(i - 1));
+            let link: Vec<f64> = (0..7)
+                .map(|k| q[k] - 0.5 * b[k] * (q[k] - prev[k]).signum())
+                .collect();
+            let d = (kin.tool_position(&link) - set.measured()[i]).norm();
+            assert!(d < 1e-12, "pose {i}: {d:e}");
+            // From the other side the same reading stands elsewhere.
+            let other: Vec<f64> = (0..7)
+                .map(|k| q[k] + 0.5 * b[k] * (q[k] - prev[k]).signum())
+                .collect();
+            assert!((kin.tool_position(&other) - set.measured()[i]).norm() > 1e-4);
+        }
+    }
+}
+
+#[test]
+fn jitter_and_tracker_noise_have_their_magnitudes() {
+    let j = twin(&[Effect::Jitter], None, 9);
+    let plain = twin(&[], None, 9);
+    assert_eq!(j.identify.joints(3), plain.identify.joints(3));
+    let d: f64 = (0..j.identify.len())
+        .map(|i| (j.identify.measured()[i] - plain.identify.measured()[i]).norm())
+        .sum::<f64>()
+        / j.identify.len() as f64;
+    // 0.3 mrad per joint over lever arms of up to a metre: a few tenths of a millimetre.
+    assert!(d > 5e-5 && d < 1e-3, "{d}");
+    let t = twin(&[Effect::TrackerNoise], None, 9);
+    let o = TwinOptions::default();
+    let base_from_world = t.robot.true_params.world_from_base().inverse();
+    let (mut z2, mut n) = (0.0, 0);
+    for i in 0..t.identify.len() {
+        let truth = t.identify.truth().unwrap()[i];
+        let s = t.identify.sigma().unwrap()[i];
+        let want = o.tracker_sigma(&(base_from_world * nalgebra::Point3::from(truth)).coords);
+        assert!(
+            (s - want).abs() < 1e-18 && (12e-6..=25e-6).contains(&s),
+            "{s}"
+        );
+        let e = (t.identify.measured()[i] - truth) / s;
+        z2 += e.norm_squared();
+        n += 3;
+    }
+    let ratio = (z2 / n as f64).sqrt();
+    assert!((ratio - 1.0).abs() < 0.1, "{ratio}");
+}
+
+#[test]
+fn the_tracker_frame_is_what_the_base_group_estimates() {
+    use urdfcal::calibrate::{calibrate, CalibrateOptions, Method};
+    use urdfcal::params::Group;
+    let frame = [0.8, -0.5, 0.2, 0.1, -0.05, 0.4];
+    let s = twin(&[], Some(frame), 10);
+    let chain = &s.robot.chain;
+    // The base's pose in the tracker frame is the inverse of the tracker frame's.
+    let want = nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::new(frame[0], frame[1], frame[2]),
+        nalgebra::UnitQuaternion::from_rotation_matrix(&urdfcal::urdf::rpy::rotation_from_rpy(
+            &Vector3::new(frame[3], frame[4], frame[5]),
+        )),
+    )
+    .inverse();
+    let mut start: Params = s.robot.true_params.clone();
+    start.set_base(&Vector3::zeros(), &Vector3::zeros());
+    let mut o = CalibrateOptions {
+        method: Method::Lm,
+        sigma_m: 1e-5,
+        ..CalibrateOptions::default()
+    };
+    o.nonlinear.groups = vec![Group::Base];
+    o.nonlinear.use_sweeps = false;
+    let cal = calibrate(chain, &start, Some(&s.identify), None, &o).unwrap();
+    let got = cal.world_from_base().unwrap();
+    let d = (got.to_homogeneous() - want.to_homogeneous()).amax();
+    assert!(d < 1e-9, "{d:e}");
 }
