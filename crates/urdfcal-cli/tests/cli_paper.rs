@@ -23,3 +23,5 @@ mod fixture;
 mod params;
 #[path = "cli_paper/simulate.rs"]
 mod simulate;
+#[path = "cli_paper/twin.rs"]
+mod twin;

@@ -22,13 +22,13 @@ pub struct TwinArgs {
     #[arg(long, value_name = "LIST")]
     pub without: Option<String>,
     /// paper-experiment: factor on every joint compliance (default 1).
-    #[arg(long, value_name = "F")]
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
     pub compliance_scale: Option<f64>,
     /// paper-experiment: factor on every joint's backlash (default 1).
-    #[arg(long, value_name = "F")]
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
     pub backlash_scale: Option<f64>,
     /// paper-experiment: factor on every joint's jitter σ (default 1).
-    #[arg(long, value_name = "F")]
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
     pub jitter_scale: Option<f64>,
 }
 

@@ -377,6 +377,12 @@ pub fn compare() -> Vec<Case> {
             2,
             &["--sigma-mm", "1e308", "plausibility limit"],
         ),
+        case(
+            "--truth: a missing file",
+            "compare {R} --poses identify.csv --validate validate.csv --truth nothere.json",
+            2,
+            &["nothere.json"],
+        ),
     ]
 }
 
@@ -417,6 +423,42 @@ pub fn simulate() -> Vec<Case> {
             "simulate --out s --scenario random --sigma-pos-mm 5000",
             2,
             &["--sigma-pos-mm", "5000"],
+        ),
+        case(
+            "the twin, some effects off",
+            "simulate --out s --scenario paper-experiment --n-identify 20 --n-validate 5 --without backlash,jitter",
+            0,
+            &["wrote s"],
+        ),
+        case(
+            "--effects: an unknown effect",
+            "simulate --out s --scenario paper-experiment --effects compliance,wobble",
+            2,
+            &["--effects", "unknown effect 'wobble'", "hint:"],
+        ),
+        case(
+            "--effects on a scenario without effects",
+            "simulate --out s --scenario paper-table3 --effects none",
+            2,
+            &["--effects applies to --scenario paper-experiment only", "hint:"],
+        ),
+        case(
+            "--tracker-frame with three numbers",
+            "simulate --out s --tracker-frame 1,2,3",
+            2,
+            &["--tracker-frame", "six numbers"],
+        ),
+        case(
+            "--tracker-frame beyond 100 m",
+            "simulate --out s --tracker-frame 1e5,0,0,0,0,0",
+            2,
+            &["--tracker-frame", "plausibility limit"],
+        ),
+        case(
+            "--compliance-scale negative",
+            "simulate --out s --scenario paper-experiment --compliance-scale -1",
+            2,
+            &["--compliance-scale must be a number in [0, 100], got -1"],
         ),
     ]
 }

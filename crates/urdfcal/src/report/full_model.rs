@@ -59,9 +59,9 @@ fn jacobians(
         jq.set_column(j, &full.column(layout.offset(j)));
     }
     let mut c = kept.len();
-    for j in 0..dof {
-        if side.compliance[j] {
-            a.set_column(c, &(-jq.column(j) * g[j]));
+    for (j, (&on, &gj)) in side.compliance.iter().zip(g.iter()).enumerate() {
+        if on {
+            a.set_column(c, &(-jq.column(j) * gj));
             c += 1;
         }
     }

@@ -1,0 +1,82 @@
+//! `simulate --scenario paper-experiment` and `compare --truth` on the twin.
+
+use super::helpers::*;
+
+fn twin(dir: &std::path::Path, extra: &[&str]) {
+    urdfcal()
+        .args(["simulate", "--scenario", "paper-experiment", "--out"])
+        .arg(dir)
+        .args(["--n-identify", "60", "--n-validate", "30"])
+        .args(extra)
+        .assert()
+        .success();
+}
+
+#[test]
+fn the_twin_writes_its_effects_and_compare_prints_the_papers_figures() {
+    let t = tempfile::tempdir().unwrap();
+    twin(t.path(), &[]);
+    let truth: serde_json::Value =
+        serde_json::from_str(&text(&t.path().join("truth.json"))).unwrap();
+    assert_eq!(truth["scenario"], "paper-experiment");
+    let tw = &truth["twin"];
+    assert_eq!(tw["effects"].as_array().unwrap().len(), 5);
+    let c = tw["compliance_rad_per_nm"]["left_s1"].as_f64().unwrap();
+    let k = tw["stiffness_nm_per_rad"]["left_s1"].as_f64().unwrap();
+    assert!((c * k - 1.0).abs() < 1e-12 && k > 100.0);
+    // The tracker frame's base parameters are in the truth, as `base` would find them.
+    assert!(truth["parameters"]["base.x"].as_f64().unwrap().abs() > 1e-4);
+    // The poses carry the tracker's σ (10 + 5 L) µm.
+    let head = text(&t.path().join("identify.csv"));
+    assert!(head.lines().next().unwrap().contains(",sigma,"));
+    let d = t.path();
+    let a = urdfcal()
+        .arg("compare")
+        .arg("--urdf")
+        .arg(d.join("nominal.urdf"))
+        .args(["--tip", "left_wrist", "--tool", "0,0,0.1586", "--poses"])
+        .arg(d.join("identify.csv"))
+        .arg("--validate")
+        .arg(d.join("validate.csv"))
+        .arg("--sweeps")
+        .arg(d.join("sweeps.csv"))
+        .arg("--truth")
+        .arg(d.join("truth.json"))
+        .arg("--json")
+        .assert()
+        .success();
+    let j = json_of(&a);
+    assert_eq!(j["twin"], true);
+    let b = &j["bound_full_model"];
+    assert!(b["vs_truth_mean_m"].as_f64().unwrap() > 1e-4, "{b}");
+    let methods = j["methods"].as_array().unwrap();
+    let paper: Vec<f64> = methods
+        .iter()
+        .filter_map(|m| m["paper_mean_m"].as_f64())
+        .collect();
+    let want = [0.0142141, 0.006256, 0.0134335, 0.0184623];
+    assert_eq!(paper.len(), want.len());
+    for (p, w) in paper.iter().zip(want) {
+        assert!((p - w).abs() < 1e-12, "{paper:?}");
+    }
+    assert!(methods.iter().any(|m| m["name"] == "lm (geometry only)"));
+}
+
+#[test]
+fn with_every_effect_off_the_twin_has_no_sigma_and_exact_points() {
+    let t = tempfile::tempdir().unwrap();
+    twin(
+        t.path(),
+        &["--effects", "none", "--tracker-frame", "0,0,0,0,0,0"],
+    );
+    let csv = text(&t.path().join("identify.csv"));
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert!(!header.contains(&"sigma"));
+    let ix = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        for a in ["x", "y", "z"] {
+            assert!((v[ix(a)] - v[ix(&format!("{a}_true"))]).abs() < 1e-12);
+        }
+    }
+}
