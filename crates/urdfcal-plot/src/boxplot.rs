@@ -1,11 +1,13 @@
 //! Comparison of error distributions per method (the paper's Table 6 as a picture).
 //!
-//! Two styles:
+//! Three styles:
 //! * [`BoxStyle::Box`]: box from the lower to the upper quartile, a line at the median,
 //!   whiskers from the 5th to the 95th percentile, a diamond at the mean and open
 //!   circles at the minimum and maximum;
 //! * [`BoxStyle::MeanMax`]: a bar up to the mean and a whisker up to the maximum (all a
-//!   table of mean and max errors allows).
+//!   table of mean and max errors allows);
+//! * [`BoxStyle::Bar`]: a bar up to one value per cell (a bar chart; the value is the
+//!   summary's `mean`, e.g. [`Summary::mean_max`] with a NaN maximum).
 //!
 //! Percentiles interpolate linearly between order statistics (Hyndman & Fan type 7,
 //! the default of R and NumPy): for sorted `x₀ ≤ … ≤ x_{n−1}` and `p ∈ [0, 1]`,
@@ -115,6 +117,9 @@ pub enum BoxStyle {
     Box,
     /// Bar to the mean, whisker to the maximum.
     MeanMax,
+    /// A plain bar to the mean (a single value per cell, e.g. a fit's RMS per joint);
+    /// the legend names the groups only.
+    Bar,
 }
 
 /// Distributions per category (method) and group.
@@ -291,6 +296,7 @@ impl BoxChart {
                     },
                 ),
             ],
+            BoxStyle::Bar => Vec::new(),
             BoxStyle::MeanMax => vec![
                 (
                     "mean",
@@ -325,6 +331,7 @@ impl BoxChart {
         let y_extent = match self.style {
             BoxStyle::Box => extent(self.cells.iter().flat_map(|c| c.2.values())),
             BoxStyle::MeanMax => extent(self.cells.iter().flat_map(|c| [c.2.mean, c.2.max])),
+            BoxStyle::Bar => extent(self.cells.iter().map(|c| c.2.mean)),
         };
         let frame = Frame::new(&FrameSpec {
             width,
@@ -434,7 +441,7 @@ impl BoxChart {
                     svg.path(&d, "white", Some(Stroke::new(color, 1.3)), "extreme");
                 }
             }
-            BoxStyle::MeanMax => {
+            BoxStyle::MeanMax | BoxStyle::Bar => {
                 if ok(s.mean) {
                     let base = f.py(f.y.lo.max(0.0).min(f.y.hi));
                     let top = f.py(s.mean);
@@ -453,7 +460,9 @@ impl BoxChart {
                         Some(stroke),
                         "bar",
                     );
-                    whisker(svg, s.mean, s.max, "whisker");
+                    if self.style == BoxStyle::MeanMax {
+                        whisker(svg, s.mean, s.max, "whisker");
+                    }
                 }
             }
         }

@@ -578,6 +578,29 @@ fn mean_max_bars_with_groups_from_a_published_table() {
 }
 
 #[test]
+fn plain_bars_have_no_whiskers_and_a_legend_of_groups_only() {
+    // One value per joint and group (a plane fit's RMS): bar heights follow the values.
+    let svg = BoxChart::new("plane fits")
+        .style(BoxStyle::Bar)
+        .add_summary("s0", "fit rms", Summary::mean_max(0.02, f64::NAN))
+        .add_summary("s0", "circle rms", Summary::mean_max(0.04, f64::NAN))
+        .add_summary("e1", "fit rms", Summary::mean_max(0.01, f64::NAN))
+        .to_svg();
+    let doc = parse(&svg);
+    let bars = with_class(&doc, "rect", "bar");
+    assert_eq!(bars.len(), 3);
+    assert!(with_class(&doc, "line", "whisker").is_empty());
+    assert_eq!(texts(&doc, "legend-label"), ["fit rms", "circle rms"]);
+    let h: Vec<f64> = bars
+        .iter()
+        .map(|b| b.attribute("height").unwrap().parse().unwrap())
+        .collect();
+    // Heights are proportional to the values from a zero baseline (2 decimals).
+    assert!((h[1] / h[0] - 2.0).abs() < 0.02, "{h:?}");
+    assert!((h[0] / h[2] - 2.0).abs() < 0.02, "{h:?}");
+}
+
+#[test]
 fn long_category_labels_are_rotated() {
     let mut c = BoxChart::new("rotated").size(400.0, 300.0);
     for i in 0..8 {

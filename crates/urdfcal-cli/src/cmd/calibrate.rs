@@ -191,6 +191,11 @@ pub struct Args {
     /// line, the error table and the changed parameters (mm, mrad).
     #[arg(long, value_name = "FILE.md")]
     markdown: Option<PathBuf>,
+    /// Also write a self-contained HTML report (inline charts, no network): the verdict,
+    /// errors before/after per pose, residuals, parameters, identifiability, filter
+    /// history and sweeps.
+    #[arg(long, value_name = "FILE.html")]
+    html: Option<PathBuf>,
     #[command(flatten)]
     forms: Box<DescriptionArgs>,
     /// Write the URDF and the report of a fit that is not usable (its residuals far
@@ -208,6 +213,7 @@ pub fn run(a: Args) -> CliResult {
         .output("--out", Some(&a.out))
         .output("--report", a.report.as_deref())
         .output("--markdown", a.markdown.as_deref())
+        .output("--html", a.html.as_deref())
         .output("--xacro-properties", a.forms.xacro_properties.as_deref())
         .output("--yaml", a.forms.yaml.as_deref())
         .in_place("--out", "--urdf", a.in_place)
@@ -327,12 +333,26 @@ pub fn run(a: Args) -> CliResult {
             .markdown
             .as_ref()
             .map(|p| (p, urdfcal::export::calibration_markdown(&report)));
+        let html = a.html.as_ref().map(|p| {
+            let ev = urdfcal::export::html::Evidence::new(
+                chain,
+                &cal,
+                poses.as_ref(),
+                validate.as_ref(),
+            );
+            (p, urdfcal::export::html::calibration_html(&report, &ev))
+        });
         let forms = a.forms.texts(&edits, &r.urdf.file_name)?;
-        outputs.extend(md.iter().chain(&forms).map(|(p, text)| Output {
-            path: p,
-            bytes: text.as_bytes(),
-            in_place: false,
-        }));
+        outputs.extend(
+            md.iter()
+                .chain(&html)
+                .chain(&forms)
+                .map(|(p, text)| Output {
+                    path: p,
+                    bytes: text.as_bytes(),
+                    in_place: false,
+                }),
+        );
         write_all(&outputs)?;
     }
     // Skipped sweep groups and questionable axis fits (e.g. regression planes that are

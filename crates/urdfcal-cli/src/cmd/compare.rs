@@ -37,6 +37,11 @@ pub struct Args {
     /// requests.
     #[arg(long, value_name = "FILE.md")]
     markdown: Option<PathBuf>,
+    /// Also write a self-contained HTML report (inline charts, no network): the
+    /// verdict, the table, the error per method and per pose, the filter history, the
+    /// plane fits and the best method's parameters.
+    #[arg(long, value_name = "FILE.html")]
+    html: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> CliResult {
@@ -46,6 +51,7 @@ pub fn run(a: Args) -> CliResult {
         .input("--validate", Some(&a.validate))
         .input("--sweeps", a.sweeps.as_deref())
         .output("--markdown", a.markdown.as_deref())
+        .output("--html", a.html.as_deref())
         .check()?;
     let r = a.robot.load()?;
     let chain = &r.chain;
@@ -117,27 +123,52 @@ pub fn run(a: Args) -> CliResult {
             c.skipped.join(", ")
         );
     }
-    // A summary is written when some method produced a result (else exit 2, nothing written).
-    if let Some(p) = a
-        .markdown
-        .as_ref()
-        .filter(|_| c.methods.iter().any(|m| m.result.is_ok()))
-    {
-        let md = urdfcal::export::comparison_markdown(
-            &c,
-            &urdfcal::export::CompareSummaryInput {
-                identify_file: poses.file(),
-                n_identify: poses.len(),
-                validate_file: validate.file(),
-                n_validate: validate.len(),
-                noise_floor_m: floor,
-            },
-        );
-        write_all(&[Output {
-            path: p,
-            bytes: md.as_bytes(),
-            in_place: false,
-        }])?;
+    // The summaries are written when some method produced a result (else exit 2,
+    // nothing written).
+    if c.methods.iter().any(|m| m.result.is_ok()) {
+        let input = urdfcal::export::CompareSummaryInput {
+            identify_file: poses.file(),
+            n_identify: poses.len(),
+            validate_file: validate.file(),
+            n_validate: validate.len(),
+            noise_floor_m: floor,
+        };
+        let md = a
+            .markdown
+            .as_ref()
+            .map(|p| (p, urdfcal::export::comparison_markdown(&c, &input)));
+        let html = a.html.as_ref().map(|p| {
+            let subtitle = format!(
+                "URDF {}, chain {} -> {}; σ {} mm per axis where the poses have no sigma column",
+                r.urdf.file_name,
+                chain.base_link(),
+                chain.tip_link(),
+                sigma * 1e3
+            );
+            let page = urdfcal::export::html::ComparisonPage {
+                title: "urdfcal comparison of methods",
+                subtitle: &subtitle,
+                comparison: &c,
+                summary: input,
+                chain,
+                nominal: &nominal,
+                validate: &validate,
+                truth: None,
+                trials: None,
+                reference_rows: &[],
+            };
+            (p, urdfcal::export::html::comparison_html(&page))
+        });
+        let outputs: Vec<Output> = md
+            .iter()
+            .chain(&html)
+            .map(|(p, text)| Output {
+                path: p,
+                bytes: text.as_bytes(),
+                in_place: false,
+            })
+            .collect();
+        write_all(&outputs)?;
     }
     if a.json {
         let out = json!({

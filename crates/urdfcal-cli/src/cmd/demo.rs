@@ -37,12 +37,22 @@ pub struct Args {
     /// Pose measurement noise σ per axis, millimetres.
     #[arg(long, default_value_t = 1.0)]
     noise_mm: f64,
+    /// Also write a self-contained HTML report of the demo (inline charts, no network).
+    #[arg(long, value_name = "FILE.html")]
+    html: Option<PathBuf>,
+    /// Also write a Markdown summary of the demo's comparison.
+    #[arg(long, value_name = "FILE.md")]
+    markdown: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> CliResult {
     if a.trials == 0 {
         return Err(CliError::input("--trials must be at least 1, got 0"));
     }
+    crate::common::Files::new()
+        .output("--html", a.html.as_deref())
+        .output("--markdown", a.markdown.as_deref())
+        .check()?;
     let sim_args = SimArgs {
         scenario: ScenarioKind::PaperTable3,
         n_identify: a.n_identify,
@@ -80,6 +90,7 @@ pub fn run(a: Args) -> CliResult {
         a.noise_mm
     );
     print!("{}", single_table(&trial, sigma));
+    let mut study = None;
     if a.trials > 1 {
         let bar = crate::progress::bar(a.trials, "trials");
         let trials = run_trials(
@@ -96,7 +107,16 @@ pub fn run(a: Args) -> CliResult {
             "{}",
             crate::cmd::study::render(&crate::cmd::study::summarise(&trials), sigma)
         );
+        study = Some(trials);
     }
+    crate::cmd::demo_html::write(
+        &s,
+        &trial,
+        study.as_deref(),
+        sigma,
+        a.html.as_deref(),
+        a.markdown.as_deref(),
+    )?;
     println!(
         "\nfiles in {} (re-derive any number with the commands in commands.sh):",
         a.out.display()

@@ -1,9 +1,10 @@
 //! `urdfcal study`: Monte Carlo over seeded trials, every method against the bound.
 
 use crate::cmd::simulate::SimArgs;
-use crate::common::{CliError, CliResult, RobotArgs, ToolArgs};
+use crate::common::{write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
 use crate::table::Table;
 use serde_json::json;
+use std::path::PathBuf;
 use urdfcal::calibrate::compare::all_methods;
 use urdfcal::calibrate::study::{median_band, run_trials, Trial};
 use urdfcal::report::noise_floor_mean;
@@ -24,12 +25,20 @@ pub struct Args {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Also write a self-contained HTML report (inline charts, no network): the
+    /// verdict, the table and a box plot of each method's mean error over the trials.
+    #[arg(long, value_name = "FILE.html")]
+    html: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> CliResult {
     if a.trials == 0 {
         return Err(CliError::input("--trials must be at least 1, got 0"));
     }
+    Files::new()
+        .input("--urdf", a.robot.urdf.as_deref())
+        .output("--html", a.html.as_deref())
+        .check()?;
     let opts = a.sim.options()?;
     let sigma = opts.noise_m;
     let methods = all_methods(sigma);
@@ -57,6 +66,31 @@ pub fn run(a: Args) -> CliResult {
         "--n-identify",
     )?;
     let rows = summarise(&trials);
+    if let Some(p) = &a.html {
+        let subtitle = format!(
+            "{} trials of scenario {} (seeds {}..{}), {} + {} poses, noise {} mm per axis",
+            a.trials,
+            a.sim.scenario,
+            a.sim.seed,
+            a.sim.seed + a.trials as u64 - 1,
+            opts.n_identify,
+            opts.n_validate,
+            a.sim.noise_mm
+        );
+        let html = urdfcal::export::html::study_html(
+            &trials,
+            &urdfcal::export::html::StudyPage {
+                title: "urdfcal Monte Carlo study",
+                subtitle: &subtitle,
+                noise_floor_m: noise_floor_mean(sigma),
+            },
+        );
+        write_all(&[Output {
+            path: p,
+            bytes: html.as_bytes(),
+            in_place: false,
+        }])?;
+    }
     if a.json {
         let out = json!({
             "scenario": a.sim.scenario.as_str(),

@@ -278,12 +278,10 @@ pub fn calibration_markdown(r: &CalibrationReport) -> String {
     s
 }
 
-/// The Markdown summary of a comparison: the verdict line (the best method's validation
-/// mean error against the nominal model's, the noise floor and the bounds), the table of
-/// every method (mean / max / std on the validation poses, mm) and the failures.
-pub fn comparison_markdown(c: &Comparison, input: &CompareSummaryInput<'_>) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "## urdfcal comparison of {} methods\n", c.methods.len());
+/// The verdict line of [`comparison_markdown`] (without Markdown emphasis): the best
+/// method's validation mean error against the nominal model's, the noise floor and the
+/// bounds, and the failed or skipped methods.
+pub fn comparison_verdict_line(c: &Comparison, input: &CompareSummaryInput<'_>) -> String {
     let best = c
         .methods
         .iter()
@@ -341,7 +339,21 @@ pub fn comparison_markdown(c: &Comparison, input: &CompareSummaryInput<'_>) -> S
     } else {
         format!("warnings: {}", warn.join("; "))
     };
-    let _ = writeln!(s, "**Verdict:** {verdict}; {warn}.\n");
+    format!("{verdict}; {warn}.")
+}
+
+/// The Markdown summary of a comparison: the verdict line (the best method's validation
+/// mean error against the nominal model's, the noise floor and the bounds), the table of
+/// every method (mean / max / std on the validation poses, mm) and the failures.
+pub fn comparison_markdown(c: &Comparison, input: &CompareSummaryInput<'_>) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "## urdfcal comparison of {} methods\n", c.methods.len());
+    let failed: Vec<_> = c
+        .methods
+        .iter()
+        .filter_map(|m| m.result.as_ref().err().map(|e| (m.name.as_str(), e)))
+        .collect();
+    let _ = writeln!(s, "**Verdict:** {}\n", comparison_verdict_line(c, input));
     let _ = writeln!(
         s,
         "Identification: {} ({} poses); validation: {} ({} poses).\n",
