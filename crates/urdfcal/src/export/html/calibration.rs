@@ -112,8 +112,10 @@ pub fn calibration_html(r: &CalibrationReport, ev: &Evidence) -> String {
 }
 
 fn stats_row(label: &str, vs: &str, b: &ErrorStats, a: &ErrorStats) -> Vec<String> {
+    let (set, file) = label.split_once('\u{2}').unwrap_or((label, ""));
     vec![
-        label.to_string(),
+        set.to_string(),
+        file.to_string(),
         vs.to_string(),
         milli(b.mean_m),
         milli(b.max_m),
@@ -129,7 +131,7 @@ fn errors_section(p: &mut Page, r: &CalibrationReport, ev: &Evidence) {
     let mut rows = Vec::new();
     for (set, ba) in [("identification", &r.identify), ("validation", &r.validate)] {
         let Some(ba) = ba else { continue };
-        let label = format!("{set}: {} ({} poses)", ba.file, ba.n_poses);
+        let label = format!("{set}\u{2}{} ({} poses)", ba.file, ba.n_poses);
         rows.push(stats_row(
             &label,
             "measured",
@@ -148,6 +150,7 @@ fn errors_section(p: &mut Page, r: &CalibrationReport, ev: &Evidence) {
     p.table(
         &[
             "poses",
+            "file",
             "vs",
             "before mean [mm]",
             "before max [mm]",
@@ -156,7 +159,7 @@ fn errors_section(p: &mut Page, r: &CalibrationReport, ev: &Evidence) {
             "after max [mm]",
             "after std [mm]",
         ],
-        2,
+        3,
         &rows,
     );
     p.para(&format!(

@@ -127,6 +127,26 @@ pub(crate) fn trials_section(p: &mut Page, trials: &[Trial], noise_floor_m: f64)
     let mut chart = BoxChart::new("Mean validation error per trial")
         .y_label("mean position error [mm]")
         .size(1100.0, 420.0);
+    // The axis ends at the nominal model's largest mean error: a method worse than the
+    // uncalibrated model runs off the top (the table has its figures).
+    let top = rows[0]
+        .1
+        .iter()
+        .chain(&rows[0].2)
+        .copied()
+        .filter(|x| x.is_finite())
+        .fold(0.0, f64::max)
+        * 1e3;
+    let off: Vec<&str> = rows
+        .iter()
+        .skip(1)
+        .filter(|r| r.1.iter().chain(&r.2).any(|x| x * 1e3 > top))
+        .map(|r| r.0.as_str())
+        .collect();
+    if top > 0.0 {
+        let t = urdfcal_plot::loose_ticks(0.0, top, 6);
+        chart = chart.y_range(urdfcal_plot::AxisRange::Fixed(0.0, t.hi));
+    }
     for (name, meas, truth, _) in &rows {
         let mm: Vec<f64> = meas.iter().map(|x| x * 1e3).collect();
         chart.push(name, "vs measurements", &mm);
@@ -137,7 +157,14 @@ pub(crate) fn trials_section(p: &mut Page, trials: &[Trial], noise_floor_m: f64)
     }
     p.figure(
         &chart.to_svg(),
-        "One sample per trial: each trial's mean error on its validation poses. Box: quartiles; whiskers: 5–95 %; diamond: mean; circles: min and max.",
+        &format!(
+            "One sample per trial: each trial's mean error on its validation poses. Box: quartiles; whiskers: 5–95 %; diamond: mean; circles: min and max. The axis ends above the nominal model's largest mean error{}.",
+            if off.is_empty() {
+                String::new()
+            } else {
+                format!("; beyond it (see the table): {}", off.join(", "))
+            }
+        ),
     );
     p.close();
 }

@@ -1,0 +1,268 @@
+//! The HTML reports ([`urdfcal::export::html`]) on a seeded simulation of the paper's
+//! Baxter arm: every inline SVG parses as XML and draws something, the page refers to
+//! nothing outside itself (no URL, no `src=`, no `@import`, no script), the sections
+//! that apply are there (and those that do not are left out), the numbers shown equal
+//! the report's, and names from the data are escaped. The browser test is
+//! `tests/browser/check.mjs` (run by `.ci/run`).
+
+use urdfcal::calibrate::compare::{all_methods, compare, CompareData, MethodSpec};
+use urdfcal::calibrate::report::CalibrationReport;
+use urdfcal::calibrate::study::run_trials;
+use urdfcal::calibrate::{calibrate, CalibrateOptions, Method};
+use urdfcal::export::html::{
+    calibration_html, comparison_html, esc, study_html, ComparisonPage, ComplianceRow, Evidence,
+    StudyPage,
+};
+use urdfcal::export::CompareSummaryInput;
+use urdfcal::sim::{self, SimOptions, Simulation};
+use urdfcal::urdf::Urdf;
+
+fn opts(n: usize) -> SimOptions {
+    SimOptions {
+        n_identify: n,
+        n_validate: n,
+        sweep_points: 24,
+        sweep_step_rad: 2f64.to_radians(),
+        seed: 7,
+        ..SimOptions::default()
+    }
+}
+
+fn simulation(n: usize) -> Simulation {
+    sim::simulate(sim::paper_robot(&Urdf::baxter(), false).unwrap(), &opts(n)).unwrap()
+}
+
+/// The inline SVG documents of a page (each `<svg ...>...</svg>`).
+fn svgs(html: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let mut rest = html;
+    while let Some(a) = rest.find("<svg") {
+        let b = rest[a..].find("</svg>").expect("an <svg> is closed") + a + "</svg>".len();
+        out.push(&rest[a..b]);
+        rest = &rest[b..];
+    }
+    out
+}
+
+/// Every rule of a self-contained page, and every chart parses and draws marks.
+/// Returns the number of charts.
+fn check_page(html: &str) -> usize {
+    assert!(html.starts_with("<!DOCTYPE html>"), "{}", &html[..40]);
+    let lower = html.to_lowercase();
+    for bad in [
+        "http:", "https:", "file:", "data:", "//", "src=", "href=", "@import", "<script", "<link",
+        "<img", "<iframe", "<object", "<embed", "xlink:",
+    ] {
+        // `//` could be a comment or a URL without scheme; the page has neither.
+        assert!(!lower.contains(bad), "the page contains {bad:?}");
+    }
+    // `url(...)` only for the charts' clip paths, in this document (`url(#id)`).
+    for (at, _) in lower.match_indices("url(") {
+        assert!(lower[at..].starts_with("url(#"), "{}", &html[at..at + 40]);
+    }
+    let charts = svgs(html);
+    assert_eq!(
+        charts.len(),
+        html.matches("<figure class=\"chart\"").count(),
+        "one inline SVG per figure"
+    );
+    for svg in &charts {
+        let doc = roxmltree::Document::parse(svg)
+            .unwrap_or_else(|e| panic!("inline SVG does not parse: {e}\n{svg}"));
+        let marks = doc
+            .descendants()
+            .filter(|n| {
+                n.has_tag_name("polyline")
+                    || n.has_tag_name("path")
+                    || (n.has_tag_name("rect")
+                        && matches!(n.attribute("class"), Some("bar" | "box")))
+            })
+            .count();
+        assert!(marks > 0, "a chart draws no data:\n{svg}");
+        assert!(!svg.contains(">no data<"), "a chart has no data:\n{svg}");
+    }
+    charts.len()
+}
+
+#[test]
+fn a_calibration_page_has_the_verdict_the_charts_and_the_report_numbers() {
+    let s = simulation(40);
+    let chain = &s.robot.chain;
+    let o = CalibrateOptions {
+        method: Method::Lm,
+        ..CalibrateOptions::default()
+    };
+    let cal = calibrate(
+        chain,
+        &s.robot.nominal_params,
+        Some(&s.identify),
+        Some(&s.sweeps),
+        &o,
+    )
+    .unwrap();
+    let mut rep = CalibrationReport::new(
+        chain,
+        &cal,
+        None,
+        o.sigma_m,
+        Some(&s.identify),
+        Some(&s.validate),
+    );
+    rep.urdf_file = Some("a<b>&\"c'.urdf".into());
+    let ev = Evidence::new(chain, &cal, Some(&s.identify), Some(&s.validate));
+    assert_eq!(ev.validate.as_ref().unwrap().after.len(), s.validate.len());
+    let html = calibration_html(&rep, &ev);
+    // Per-pose, distribution, residuals, plane fits; no filter ran: no Fig. 5.
+    assert_eq!(check_page(&html), 4);
+    assert!(html.contains(r#"id="verdict""#));
+    for id in ["errors", "parameters", "identifiability", "sweeps"] {
+        assert!(html.contains(&format!(r#"<section id="{id}">"#)), "{id}");
+    }
+    for id in ["filter", "compliance", "cross-validation"] {
+        assert!(!html.contains(&format!(r#"<section id="{id}">"#)), "{id}");
+    }
+    // The file name is escaped, never raw.
+    assert!(html.contains("a&lt;b&gt;&amp;&quot;c&apos;.urdf"));
+    assert!(!html.contains("a<b>"));
+    // The mean errors shown are the report's, in mm.
+    let v = rep.validate.as_ref().unwrap();
+    for x in [v.before.vs_measured.mean_m, v.after.vs_measured.mean_m] {
+        assert!(html.contains(&format!("{:.3} mm", x * 1e3)), "{x}");
+    }
+    // Each estimated parameter has a row with its estimate in mm or mrad.
+    for p in rep.parameters.iter().filter(|p| p.estimated) {
+        let row = format!(
+            "<td>{}</td><td>{}</td>",
+            esc(&p.name),
+            match p.unit {
+                urdfcal::params::Unit::Metre => "mm",
+                urdfcal::params::Unit::Radian => "mrad",
+            }
+        );
+        let at = html.find(&row).unwrap_or_else(|| panic!("no row {row}"));
+        let est = format!("<td class=\"n\">{:.3}</td>", p.estimate * 1e3);
+        assert!(html[at..at + 400].contains(&est), "{row} {est}");
+    }
+    // Every parameter the analysis fixed is listed with why.
+    let id = rep.identifiability.as_ref().unwrap();
+    assert!(!id.fixed.is_empty());
+    for f in &id.fixed {
+        assert!(
+            html.contains(&esc(&format!("fixed: {}", f.reason))),
+            "{}",
+            f.name
+        );
+    }
+    // The compliance slot renders when the caller fills it.
+    let mut ev2 = ev.clone();
+    ev2.compliance.push(ComplianceRow {
+        joint: "left_<s1>".into(),
+        value: 0.25,
+        std_error: Some(0.01),
+        unit: "mrad/(N·m)".into(),
+    });
+    let html2 = calibration_html(&rep, &ev2);
+    assert!(html2.contains(r#"<section id="compliance">"#));
+    assert!(html2.contains("left_&lt;s1&gt;"));
+    check_page(&html2);
+}
+
+#[test]
+fn a_filter_page_draws_one_panel_per_estimated_parameter() {
+    let s = simulation(30);
+    let chain = &s.robot.chain;
+    let o = CalibrateOptions {
+        method: Method::AxisKf,
+        ..CalibrateOptions::default()
+    };
+    let cal = calibrate(
+        chain,
+        &s.robot.nominal_params,
+        Some(&s.identify),
+        Some(&s.sweeps),
+        &o,
+    )
+    .unwrap();
+    let rep = CalibrationReport::new(chain, &cal, Some(o.kf), o.sigma_m, Some(&s.identify), None);
+    let html = calibration_html(&rep, &Evidence::new(chain, &cal, Some(&s.identify), None));
+    assert_eq!(check_page(&html), 5);
+    let fig5 = svgs(&html)
+        .into_iter()
+        .find(|s| s.contains("Fig. 5"))
+        .expect("the filter's chart");
+    let doc = roxmltree::Document::parse(fig5).unwrap();
+    let lines = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .count();
+    assert_eq!(lines, cal.estimated.len());
+    // No validation poses: the errors are shown on the identification poses.
+    assert!(html.contains("Error per identification pose"));
+}
+
+#[test]
+fn comparison_and_study_pages_are_self_contained() {
+    let s = simulation(30);
+    let methods: Vec<MethodSpec> = all_methods(1e-3);
+    let c = compare(
+        &s.robot.chain,
+        &s.robot.nominal_params,
+        &CompareData {
+            identify: &s.identify,
+            validate: &s.validate,
+            sweeps: Some(&s.sweeps),
+            truth: Some(&s.robot.true_params),
+            sigma_m: 1e-3,
+        },
+        &methods,
+    );
+    let page = ComparisonPage {
+        title: "compare <all>",
+        subtitle: "",
+        comparison: &c,
+        summary: CompareSummaryInput {
+            identify_file: "i.csv",
+            n_identify: s.identify.len(),
+            validate_file: "v.csv",
+            n_validate: s.validate.len(),
+            noise_floor_m: 1.6e-3,
+        },
+        chain: &s.robot.chain,
+        nominal: &s.robot.nominal_params,
+        validate: &s.validate,
+        truth: Some(&s.robot.true_params),
+        trials: None,
+        reference_rows: &[("published", [0.01, 0.02, f64::NAN])],
+    };
+    let html = comparison_html(&page);
+    // Box plot per method, per pose, filter history, plane fits.
+    assert_eq!(check_page(&html), 4);
+    assert!(html.contains("<title>compare &lt;all&gt;</title>"));
+    for m in &c.methods {
+        assert!(html.contains(&esc(&m.name)), "{}", m.name);
+    }
+    assert!(html
+        .contains("<td class=\"n\">10.000</td><td class=\"n\">20.000</td><td class=\"n\">-</td>"));
+    let trials = run_trials(
+        |_| sim::paper_robot(&Urdf::baxter(), false),
+        &opts(25),
+        &methods[..4],
+        3,
+        3,
+        || {},
+    )
+    .unwrap();
+    let html = study_html(
+        &trials,
+        &StudyPage {
+            title: "study",
+            subtitle: "3 trials",
+            noise_floor_m: 1.6e-3,
+        },
+    );
+    assert_eq!(check_page(&html), 1);
+    assert!(html.contains("over 3 seeded trials"));
+    for m in &methods[..4] {
+        assert!(html.contains(&esc(&m.name)), "{}", m.name);
+    }
+}
