@@ -17,6 +17,8 @@ mod export;
 mod fk;
 #[path = "cli_core/helpers.rs"]
 mod helpers;
+#[path = "cli_core/html.rs"]
+mod html;
 #[path = "cli_core/info.rs"]
 mod info;
 #[path = "cli_core/outputs.rs"]

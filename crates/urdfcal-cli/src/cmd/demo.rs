@@ -53,6 +53,8 @@ pub fn run(a: Args) -> CliResult {
         .output("--html", a.html.as_deref())
         .output("--markdown", a.markdown.as_deref())
         .check()?;
+    crate::cmd::demo_html::check_folder("--html", a.html.as_deref())?;
+    crate::cmd::demo_html::check_folder("--markdown", a.markdown.as_deref())?;
     let sim_args = SimArgs {
         scenario: ScenarioKind::PaperTable3,
         n_identify: a.n_identify,

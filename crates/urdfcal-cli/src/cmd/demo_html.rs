@@ -90,3 +90,24 @@ pub fn write(
         .collect();
     write_all(&outputs)
 }
+
+/// Refuses, before a long run, an output whose folder does not exist (the write at the
+/// end would fail after the run, and `demo` would have written its folder already).
+pub fn check_folder(flag: &str, path: Option<&Path>) -> CliResult {
+    let Some(p) = path else { return Ok(()) };
+    let dir = match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if dir.is_dir() {
+        return Ok(());
+    }
+    Err(crate::common::CliError::with_hint(
+        format!(
+            "{}: cannot write: the folder {} does not exist",
+            p.display(),
+            dir.display()
+        ),
+        format!("create the folder first, or give {flag} a file in an existing folder"),
+    ))
+}

@@ -5,7 +5,7 @@ pub mod axes;
 pub mod calibrate;
 pub mod compare;
 pub mod demo;
-mod demo_html;
+pub mod demo_html;
 pub mod export;
 pub mod fk;
 pub mod info;

@@ -39,6 +39,7 @@ pub fn run(a: Args) -> CliResult {
         .input("--urdf", a.robot.urdf.as_deref())
         .output("--html", a.html.as_deref())
         .check()?;
+    crate::cmd::demo_html::check_folder("--html", a.html.as_deref())?;
     let opts = a.sim.options()?;
     let sigma = opts.noise_m;
     let methods = all_methods(sigma);

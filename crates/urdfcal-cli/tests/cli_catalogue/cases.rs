@@ -300,6 +300,30 @@ pub fn calibrate() -> Vec<Case> {
             2,
             &["--out", "--validate"],
         ),
+        case(
+            "--html beside the outputs: written, the inputs untouched",
+            "calibrate {R} --poses identify.csv --validate validate.csv --method lm --out o.urdf --html r.html",
+            0,
+            &["wrote o.urdf"],
+        ),
+        case(
+            "--html over --poses",
+            "calibrate {R} --poses identify.csv --method lm --html identify.csv --out o.urdf",
+            2,
+            &["--html and --poses name the same file", "refusing to overwrite"],
+        ),
+        case(
+            "--html over --out",
+            "calibrate {R} --poses identify.csv --method lm --html o.urdf --out o.urdf",
+            2,
+            &["--html and --out name the same file"],
+        ),
+        case(
+            "--html in a folder that does not exist: nothing written, not even the URDF",
+            "calibrate {R} --poses identify.csv --method lm --out o.urdf --html nodir/r.html",
+            2,
+            &["nodir/r.html", "cannot write"],
+        ),
     ]);
     v
 }
@@ -376,6 +400,24 @@ pub fn compare() -> Vec<Case> {
             "compare {R} --poses identify.csv --validate validate.csv --sigma-mm 1e308",
             2,
             &["--sigma-mm", "1e308", "plausibility limit"],
+        ),
+        case(
+            "--html over --validate",
+            "compare {R} --poses identify.csv --validate validate.csv --html validate.csv",
+            2,
+            &["--html and --validate name the same file"],
+        ),
+        case(
+            "--html and --markdown the same file",
+            "compare {R} --poses identify.csv --validate validate.csv --markdown r.html --html r.html",
+            2,
+            &["--html and --markdown name the same file"],
+        ),
+        case(
+            "--html in a folder that does not exist",
+            "compare {R} --poses identify.csv --validate validate.csv --html nodir/c.html",
+            2,
+            &["nodir/c.html", "cannot write"],
         ),
     ]
 }
@@ -454,6 +496,18 @@ pub fn demo() -> Vec<Case> {
             2,
             &["--trials must be at least 1"],
         ),
+        case(
+            "--html in a folder that does not exist: refused before the demo writes its folder",
+            "demo --out dd --html nodir/d.html",
+            2,
+            &["nodir/d.html", "cannot write", "does not exist", "hint:"],
+        ),
+        case(
+            "--html and --markdown the same file",
+            "demo --out dd --html r.md --markdown r.md",
+            2,
+            &["--markdown and --html name the same file"],
+        ),
     ]
 }
 
@@ -483,6 +537,18 @@ pub fn study() -> Vec<Case> {
             "study --trials 2 --noise-mm 1e308",
             2,
             &["plausibility limit"],
+        ),
+        case(
+            "--html over --urdf",
+            "study --urdf nominal.urdf --tip left_wrist --scenario random --trials 2 --html nominal.urdf",
+            2,
+            &["--html and --urdf name the same file"],
+        ),
+        case(
+            "--html in a folder that does not exist: refused before the trials",
+            "study --trials 2 --html nodir/s.html",
+            2,
+            &["nodir/s.html", "cannot write", "does not exist"],
         ),
     ]
 }

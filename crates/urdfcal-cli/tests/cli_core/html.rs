@@ -1,0 +1,127 @@
+//! `--html` end to end: the file is written beside the other outputs, its inline SVGs
+//! parse as XML, it names nothing outside itself, and the numbers it shows are the JSON
+//! report's (read back with serde, not by the code that writes the page). The browser
+//! check is `tests/browser/check.mjs` (in `.ci/run`).
+
+use super::helpers::*;
+use std::path::Path;
+
+fn inline_svgs(html: &str) -> usize {
+    let mut n = 0;
+    let mut rest = html;
+    while let Some(a) = rest.find("<svg") {
+        let b = rest[a..].find("</svg>").expect("closed") + a + 6;
+        roxmltree::Document::parse(&rest[a..b])
+            .unwrap_or_else(|e| panic!("inline SVG does not parse: {e}"));
+        n += 1;
+        rest = &rest[b..];
+    }
+    n
+}
+
+fn self_contained(html: &str) {
+    let l = html.to_lowercase();
+    for bad in [
+        "http", "src=", "href=", "@import", "<script", "<link", "<img",
+    ] {
+        assert!(!l.contains(bad), "{bad}");
+    }
+}
+
+fn simulate(d: &Path) {
+    urdfcal()
+        .arg("simulate")
+        .arg("--out")
+        .arg(d)
+        .args(["--n-identify", "40", "--n-validate", "15"])
+        .assert()
+        .success();
+}
+
+#[test]
+fn calibrate_and_compare_write_a_self_contained_page_with_the_report_numbers() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    simulate(d);
+    urdfcal()
+        .arg("calibrate")
+        .arg("--urdf")
+        .arg(d.join("nominal.urdf"))
+        .args(["--tip", "left_hand_link"])
+        .arg("--poses")
+        .arg(d.join("identify.csv"))
+        .arg("--validate")
+        .arg(d.join("validate.csv"))
+        .arg("--out")
+        .arg(d.join("o.urdf"))
+        .arg("--report")
+        .arg(d.join("r.json"))
+        .arg("--html")
+        .arg(d.join("r.html"))
+        .assert()
+        .success();
+    let html = text(&d.join("r.html"));
+    let rep: serde_json::Value = serde_json::from_str(&text(&d.join("r.json"))).unwrap();
+    self_contained(&html);
+    // Per pose, distribution, residuals (no sweeps, no filter).
+    assert_eq!(inline_svgs(&html), 3);
+    let v = &rep["validate"];
+    for key in ["before", "after"] {
+        let m = v[key]["vs_measured"]["mean_m"].as_f64().unwrap();
+        assert!(html.contains(&format!("{:.3} mm", m * 1e3)), "{key} {m}");
+    }
+    assert!(html.contains(r#"class="verdict ok""#) || html.contains(r#"class="verdict warn""#));
+
+    let c = urdfcal()
+        .arg("compare")
+        .arg("--urdf")
+        .arg(d.join("nominal.urdf"))
+        .args(["--tip", "left_hand_link"])
+        .arg("--poses")
+        .arg(d.join("identify.csv"))
+        .arg("--validate")
+        .arg(d.join("validate.csv"))
+        .arg("--json")
+        .arg("--html")
+        .arg(d.join("c.html"))
+        .assert()
+        .success();
+    let j = json_of(&c);
+    let html = text(&d.join("c.html"));
+    self_contained(&html);
+    // Box plot per method and per pose; the paper's kf has a history (Fig. 5).
+    assert_eq!(inline_svgs(&html), 3);
+    for m in j["methods"].as_array().unwrap() {
+        let Some(mean) = m["vs_measured"]["mean_m"].as_f64() else {
+            continue;
+        };
+        assert!(
+            html.contains(&format!("<td class=\"n\">{:.3}</td>", mean * 1e3)),
+            "{m}"
+        );
+    }
+}
+
+#[test]
+fn demo_writes_html_and_markdown() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    urdfcal()
+        .arg("demo")
+        .arg("--out")
+        .arg(d.join("dd"))
+        .args(["--n-identify", "30", "--n-validate", "10"])
+        .arg("--html")
+        .arg(d.join("demo.html"))
+        .arg("--markdown")
+        .arg(d.join("demo.md"))
+        .assert()
+        .success();
+    let html = text(&d.join("demo.html"));
+    self_contained(&html);
+    // Per method, per pose, Fig. 5, plane fits.
+    assert_eq!(inline_svgs(&html), 4);
+    assert!(html.contains("paper Table 4, after"));
+    let md = text(&d.join("demo.md"));
+    assert!(md.starts_with("## urdfcal comparison of 9 methods"), "{md}");
+}
