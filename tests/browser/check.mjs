@@ -3,19 +3,22 @@
 //  * no console error or uncaught exception occurs,
 //  * the verdict line is there and says something,
 //  * every chart (<figure class="chart"> holding an inline <svg>) is laid out with a
-//    non-empty box and draws marks (its content's getBBox is non-empty, and it holds
-//    polylines, bars, boxes or paths besides the frame).
-// Usage: node check.mjs [--screenshot OUT.png] REPORT.html [REPORT.html ...]
-// The first report's full page is saved as the screenshot.
+//    non-empty box, its drawing's getBBox is non-empty, and each of its data layers
+//    (urdfcal-plot's g.series-group of lines, g.boxes of boxes and bars) holds marks
+//    that drew (non-empty getBBox); "no data" fails.
+// Usage: node check.mjs [--screenshot OUT.png [--shot-height PX]] REPORT.html ...
+// The first report's page is saved as the screenshot (its top PX pixels, else all).
 import { chromium } from "playwright-core";
 import { pathToFileURL } from "node:url";
 import path from "node:path";
 
 const args = process.argv.slice(2);
 let shot = null;
+let shotHeight = 0;
 const files = [];
 for (let i = 0; i < args.length; i++) {
   if (args[i] === "--screenshot") shot = args[++i];
+  else if (args[i] === "--shot-height") shotHeight = Number(args[++i]);
   else files.push(args[i]);
 }
 if (files.length === 0) {
@@ -59,9 +62,13 @@ try {
         } catch (e) {
           return { i, error: `getBBox failed: ${e}` };
         }
-        const marks = svg.querySelectorAll(
-          "polyline, rect.bar, rect.box, path.mean, path.marker, path"
-        ).length;
+        // The data layers of urdfcal-plot: line series and box/bar cells.
+        const layers = [...svg.querySelectorAll("g.series-group, g.boxes")];
+        const marks = layers.reduce((n, g) => n + g.querySelectorAll("*").length, 0);
+        const emptyLayers = layers.filter((g) => {
+          const b = g.getBBox();
+          return !(b.width > 0 || b.height > 0);
+        }).length;
         const noData = [...svg.querySelectorAll("text")].some((t) => t.textContent === "no data");
         const title = (svg.querySelector("text") || {}).textContent || "";
         return {
@@ -72,6 +79,8 @@ try {
           bboxW: bbox.width,
           bboxH: bbox.height,
           marks,
+          layers: layers.length,
+          emptyLayers,
           noData,
           ns: svg.namespaceURI,
         };
@@ -96,15 +105,22 @@ try {
       else if (c.ns !== "http://www.w3.org/2000/svg") fail(file, `${name}: not in the SVG namespace`);
       else if (!(c.width > 50 && c.height > 50)) fail(file, `${name}: laid out ${c.width}x${c.height}`);
       else if (!(c.bboxW > 0 && c.bboxH > 0)) fail(file, `${name}: empty drawing (getBBox ${c.bboxW}x${c.bboxH})`);
-      else if (c.marks === 0 || c.noData) fail(file, `${name}: draws no data`);
+      else if (c.layers === 0 || c.marks === 0 || c.noData) fail(file, `${name}: draws no data`);
+      else if (c.emptyLayers > 0) fail(file, `${name}: ${c.emptyLayers} of ${c.layers} data layers drew nothing`);
     }
     console.log(
-      `${file}: "${report.title}": ${report.charts.length} charts drew (${report.charts
+      `${file}: "${report.title}": ${report.charts.length} charts (${report.charts
         .map((c) => `${Math.round(c.width)}x${Math.round(c.height)}`)
         .join(", ")}); verdict: ${report.verdict.slice(0, 120)}${report.verdict.length > 120 ? "..." : ""}`
     );
     if (k === 0 && shot) {
-      await page.screenshot({ path: shot, fullPage: true });
+      const full = await page.evaluate(() => document.documentElement.scrollHeight);
+      const height = shotHeight > 0 ? Math.min(shotHeight, full) : full;
+      await page.screenshot({
+        path: shot,
+        fullPage: true,
+        clip: { x: 0, y: 0, width: 1280, height },
+      });
       console.log(`screenshot: ${shot}`);
     }
     await page.close();

@@ -1,5 +1,5 @@
 //! urdfcal-plot: the SVG charts of urdfcal's human-facing reports (the `demo` command's
-//! figures now, an HTML report later).
+//! figures, and the inline charts of the HTML reports, `urdfcal::export::html`).
 //!
 //! Every chart is a self-contained SVG document written with the standard library
 //! alone: nothing is fetched over the network, no font is embedded or read (text uses
@@ -17,7 +17,8 @@
 //! * [`PoseErrorChart`]: error in millimetres per pose index for several models, with
 //!   the noise floor and means as reference lines (Fig. 6);
 //! * [`BoxChart`]: error distributions per method (box plots, or mean bars with a
-//!   whisker to the maximum, as in Table 6).
+//!   whisker to the maximum, as in Table 6), or plain bars of one value per cell
+//!   ([`BoxStyle::Bar`], e.g. a plane fit's RMS per joint).
 //!
 //! Axes take "nice" ticks: steps of 1, 2 or 5 times a power of ten (see
 //! [`loose_ticks`]); automatic ranges pad the data by 4 % and end on a tick, or the

@@ -69,16 +69,19 @@ fn check_page(html: &str) -> usize {
     for svg in &charts {
         let doc = roxmltree::Document::parse(svg)
             .unwrap_or_else(|e| panic!("inline SVG does not parse: {e}\n{svg}"));
-        let marks = doc
+        // The data layers (lines; boxes and bars) each hold marks.
+        let layers: Vec<_> = doc
             .descendants()
             .filter(|n| {
-                n.has_tag_name("polyline")
-                    || n.has_tag_name("path")
-                    || (n.has_tag_name("rect")
-                        && matches!(n.attribute("class"), Some("bar" | "box")))
+                n.has_tag_name("g")
+                    && matches!(n.attribute("class"), Some("series-group" | "boxes"))
             })
-            .count();
-        assert!(marks > 0, "a chart draws no data:\n{svg}");
+            .collect();
+        assert!(!layers.is_empty(), "a chart without data layers:\n{svg}");
+        for g in layers {
+            let marks = g.descendants().filter(|n| n.is_element()).count() - 1;
+            assert!(marks > 0, "an empty data layer:\n{svg}");
+        }
         assert!(!svg.contains(">no data<"), "a chart has no data:\n{svg}");
     }
     charts.len()

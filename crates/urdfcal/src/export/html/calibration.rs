@@ -147,17 +147,14 @@ fn errors_section(p: &mut Page, r: &CalibrationReport, ev: &Evidence) {
         p.close();
         return;
     }
+    p.column_groups(&[
+        ("", 3),
+        ("before (nominal) [mm]", 3),
+        ("after (calibrated) [mm]", 3),
+    ]);
     p.table(
         &[
-            "poses",
-            "file",
-            "vs",
-            "before mean [mm]",
-            "before max [mm]",
-            "before std [mm]",
-            "after mean [mm]",
-            "after max [mm]",
-            "after std [mm]",
+            "poses", "file", "vs", "mean", "max", "std", "mean", "max", "std",
         ],
         3,
         &rows,

@@ -44,6 +44,7 @@ ul.warnings { margin:6px 0; padding-left:20px; } ul.warnings li { color:var(--wa
 table { border-collapse:collapse; margin:6px 0 8px; font-size:13.5px; font-variant-numeric:tabular-nums; }
 th, td { padding:4px 10px; border-bottom:1px solid var(--line); text-align:left; vertical-align:top; }
 th { background:#eef1f5; font-weight:600; }
+tr.groups th { background:#e3e8ef; text-align:center; border-left:2px solid #fff; }
 td.n, th.n { text-align:right; white-space:nowrap; }
 td:first-child { white-space:nowrap; }
 td.why { color:var(--muted); font-size:12.5px; }
@@ -62,6 +63,7 @@ code { font-family:ui-monospace, "DejaVu Sans Mono", Menlo, Consolas, monospace;
 pub(crate) struct Page {
     body: String,
     charts: usize,
+    groups: Vec<(String, usize)>,
 }
 
 /// How the verdict banner is coloured.
@@ -82,7 +84,11 @@ impl Page {
             esc(title),
             esc(subtitle)
         );
-        Page { body, charts: 0 }
+        Page {
+            body,
+            charts: 0,
+            groups: Vec::new(),
+        }
     }
 
     /// The one-line verdict: `head` in bold, then `text`.
@@ -163,7 +169,15 @@ impl Page {
         nums: std::ops::Range<usize>,
         rows: &[Vec<String>],
     ) {
-        self.body.push_str("<div class=\"wrap\"><table><thead><tr>");
+        self.body.push_str("<div class=\"wrap\"><table><thead>");
+        if !self.groups.is_empty() {
+            self.body.push_str("<tr class=\"groups\">");
+            for (g, span) in std::mem::take(&mut self.groups) {
+                let _ = write!(self.body, r#"<th colspan="{span}">{}</th>"#, esc(&g));
+            }
+            self.body.push_str("</tr>");
+        }
+        self.body.push_str("<tr>");
         for (k, h) in header.iter().enumerate() {
             let class = if nums.contains(&k) {
                 r#" class="n""#
@@ -198,6 +212,11 @@ impl Page {
             self.body.push_str("</tr>\n");
         }
         self.body.push_str("</tbody></table></div>\n");
+    }
+
+    /// A row of column groups above the next table's header: (title, columns spanned).
+    pub(crate) fn column_groups(&mut self, groups: &[(&str, usize)]) {
+        self.groups = groups.iter().map(|(g, n)| (g.to_string(), *n)).collect();
     }
 
     /// An inline SVG chart (from `urdfcal-plot`) with a caption. The XML namespace
