@@ -10,8 +10,8 @@ use urdfcal::calibrate::report::CalibrationReport;
 use urdfcal::calibrate::study::run_trials;
 use urdfcal::calibrate::{calibrate, CalibrateOptions, Method};
 use urdfcal::export::html::{
-    calibration_html, comparison_html, esc, study_html, ComparisonPage, ComplianceRow, Evidence,
-    StudyPage,
+    calibration_html, comparison_html, esc, study_html, study_markdown, study_verdict_line,
+    ComparisonPage, ComplianceRow, Evidence, StudyPage,
 };
 use urdfcal::export::CompareSummaryInput;
 use urdfcal::sim::{self, SimOptions, Simulation};
@@ -265,6 +265,17 @@ fn comparison_and_study_pages_are_self_contained() {
     );
     assert_eq!(check_page(&html), 1);
     assert!(html.contains("over 3 seeded trials"));
+    // The Markdown: the same verdict, a row per model (the nominal and each method).
+    let md = study_markdown(&trials, "a | b", 1.6e-3);
+    assert!(md.starts_with("## a \\| b\n"), "{md}");
+    let (line, some, _) = study_verdict_line(&trials, 1.6e-3);
+    assert!(some);
+    assert!(md.contains(&line) && html.contains(&esc(&line)), "{md}");
+    let rows = md
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| model") && !l.starts_with("| ---"))
+        .count();
+    assert_eq!(rows, 1 + 4, "{md}");
     for m in &methods[..4] {
         assert!(html.contains(&esc(&m.name)), "{}", m.name);
     }

@@ -29,6 +29,9 @@ pub struct Args {
     /// verdict, the table and a box plot of each method's mean error over the trials.
     #[arg(long, value_name = "FILE.html")]
     html: Option<PathBuf>,
+    /// Also write a Markdown summary (verdict and table) for issues and pull requests.
+    #[arg(long, value_name = "FILE.md")]
+    markdown: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> CliResult {
@@ -38,8 +41,10 @@ pub fn run(a: Args) -> CliResult {
     Files::new()
         .input("--urdf", a.robot.urdf.as_deref())
         .output("--html", a.html.as_deref())
+        .output("--markdown", a.markdown.as_deref())
         .check()?;
     crate::cmd::demo_html::check_folder("--html", a.html.as_deref())?;
+    crate::cmd::demo_html::check_folder("--markdown", a.markdown.as_deref())?;
     let opts = a.sim.options()?;
     let sigma = opts.noise_m;
     let methods = all_methods(sigma);
@@ -67,7 +72,7 @@ pub fn run(a: Args) -> CliResult {
         "--n-identify",
     )?;
     let rows = summarise(&trials);
-    if let Some(p) = &a.html {
+    if a.html.is_some() || a.markdown.is_some() {
         let subtitle = format!(
             "{} trials of scenario {} (seeds {}..{}), {} + {} poses, noise {} mm per axis",
             a.trials,
@@ -78,19 +83,41 @@ pub fn run(a: Args) -> CliResult {
             opts.n_validate,
             a.sim.noise_mm
         );
-        let html = urdfcal::export::html::study_html(
-            &trials,
-            &urdfcal::export::html::StudyPage {
-                title: "urdfcal Monte Carlo study",
-                subtitle: &subtitle,
-                noise_floor_m: noise_floor_mean(sigma),
-            },
-        );
-        write_all(&[Output {
-            path: p,
-            bytes: html.as_bytes(),
-            in_place: false,
-        }])?;
+        let floor = noise_floor_mean(sigma);
+        let title = "urdfcal Monte Carlo study";
+        let md = a.markdown.as_ref().map(|p| {
+            (
+                p,
+                urdfcal::export::html::study_markdown(
+                    &trials,
+                    &format!("{title}: {subtitle}"),
+                    floor,
+                ),
+            )
+        });
+        let html = a.html.as_ref().map(|p| {
+            (
+                p,
+                urdfcal::export::html::study_html(
+                    &trials,
+                    &urdfcal::export::html::StudyPage {
+                        title,
+                        subtitle: &subtitle,
+                        noise_floor_m: floor,
+                    },
+                ),
+            )
+        });
+        let outputs: Vec<Output> = md
+            .iter()
+            .chain(&html)
+            .map(|(p, t)| Output {
+                path: p,
+                bytes: t.as_bytes(),
+                in_place: false,
+            })
+            .collect();
+        write_all(&outputs)?;
     }
     if a.json {
         let out = json!({

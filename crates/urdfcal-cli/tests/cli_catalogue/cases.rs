@@ -545,6 +545,18 @@ pub fn study() -> Vec<Case> {
             &["--html and --urdf name the same file"],
         ),
         case(
+            "study --markdown and --html the same file",
+            "study --trials 2 --html s.md --markdown s.md",
+            2,
+            &["--markdown and --html name the same file"],
+        ),
+        case(
+            "study --markdown in a folder that does not exist",
+            "study --trials 2 --markdown nodir/s.md",
+            2,
+            &["nodir/s.md", "cannot write", "does not exist"],
+        ),
+        case(
             "--html in a folder that does not exist: refused before the trials",
             "study --trials 2 --html nodir/s.html",
             2,

@@ -35,7 +35,8 @@
 //! the paper's filter, least squares and the best method), the filter history, the
 //! plane fits, the best method's parameters, and with several trials the study table.
 //! [`study_html`] shows a study: median and 5–95 % band of each method's mean
-//! validation error over the trials, and their box plot.
+//! validation error over the trials, and their box plot ([`study_markdown`]: the same
+//! verdict and table as Markdown, for `study --markdown`).
 //!
 //! Everything here returns a `String`; writing files is the caller's job.
 
@@ -49,4 +50,4 @@ pub use calibration::calibration_html;
 pub use comparison::{comparison_html, ComparisonPage};
 pub use evidence::{ComplianceRow, Evidence, SetErrors};
 pub use page::esc;
-pub use study::{study_html, StudyPage};
+pub use study::{study_html, study_markdown, study_verdict_line, StudyPage};

@@ -18,9 +18,11 @@ pub struct StudyPage<'a> {
     pub noise_floor_m: f64,
 }
 
-/// The HTML report of a study (module docs).
-pub fn study_html(trials: &[Trial], pg: &StudyPage<'_>) -> String {
-    let mut p = Page::new(pg.title, pg.subtitle);
+/// The verdict of a study in one line: the best method's median mean validation error
+/// and its 5–95 % band against the nominal model's, the noise floor and the bound of the
+/// paper's positions, and the failed fits; `false` when every method failed in every
+/// trial, or some fit failed.
+pub fn study_verdict_line(trials: &[Trial], noise_floor_m: f64) -> (String, bool, bool) {
     let rows = per_trial(trials);
     let best = rows
         .iter()
@@ -39,7 +41,7 @@ pub fn study_html(trials: &[Trial], pg: &StudyPage<'_>) -> String {
             milli(b.1),
             milli(b.2),
             milli(nominal.0),
-            milli(pg.noise_floor_m),
+            milli(noise_floor_m),
             bound
                 .map(|b| format!("; the paper's positions' bound {} mm", milli(b.0)))
                 .unwrap_or_default(),
@@ -51,9 +53,16 @@ pub fn study_html(trials: &[Trial], pg: &StudyPage<'_>) -> String {
         ),
         None => "every method failed in every trial.".into(),
     };
-    let tone = match (&best, failures) {
-        (None, _) => Tone::Bad,
-        (_, 0) => Tone::Ok,
+    (line, best.is_some(), failures == 0)
+}
+
+/// The HTML report of a study (module docs).
+pub fn study_html(trials: &[Trial], pg: &StudyPage<'_>) -> String {
+    let mut p = Page::new(pg.title, pg.subtitle);
+    let (line, some, clean) = study_verdict_line(trials, pg.noise_floor_m);
+    let tone = match (some, clean) {
+        (false, _) => Tone::Bad,
+        (true, true) => Tone::Ok,
         _ => Tone::Warn,
     };
     p.verdict(tone, "Verdict:", &line);
@@ -167,4 +176,32 @@ pub(crate) fn trials_section(p: &mut Page, trials: &[Trial], noise_floor_m: f64)
         ),
     );
     p.close();
+}
+
+/// A Markdown summary of a study for issues and pull requests: the verdict
+/// ([`study_verdict_line`]) and the table of [`study_html`] (median and 5–95 % band of
+/// each method's mean validation error, mm). Table cells escape `|`.
+pub fn study_markdown(trials: &[Trial], title: &str, noise_floor_m: f64) -> String {
+    use std::fmt::Write as _;
+    let cell = |s: &str| s.replace('|', "\\|").replace(['\n', '\r'], " ");
+    let mut s = format!("## {}\n\n", cell(title));
+    let (line, _, _) = study_verdict_line(trials, noise_floor_m);
+    let _ = writeln!(s, "**Verdict:** {line}\n");
+    s.push_str("| model | median [mm] | 5–95 % [mm] | median vs truth [mm] | 5–95 % vs truth [mm] | failed trials |\n");
+    s.push_str("| --- | ---: | ---: | ---: | ---: | ---: |\n");
+    for (name, meas, truth, failed) in per_trial(trials) {
+        let [m, mb] = band_cells(median_band(&meas));
+        let [t, tb] = band_cells(median_band(&truth));
+        let _ = writeln!(
+            s,
+            "| {} | {m} | {mb} | {t} | {tb} | {failed} |",
+            cell(&name)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nNoise floor (a perfect model against the measurements): {} mm.",
+        milli(noise_floor_m)
+    );
+    s
 }
