@@ -408,7 +408,12 @@ fn kf_section(p: &mut Page, r: &CalibrationReport) {
         .map(|(i, name)| {
             let e = r.parameters.iter().find(|e| &e.name == name);
             let u = e.map_or("mm", |e| unit_label(e.unit));
-            let v: Vec<f64> = h.steps.iter().map(|s| s[i] * 1e3).collect();
+            // A short row (a hand-edited report) leaves a gap, not a panic.
+            let v: Vec<f64> = h
+                .steps
+                .iter()
+                .map(|s| s.get(i).map_or(f64::NAN, |x| x * 1e3))
+                .collect();
             let mut c = LineChart::new(name.clone())
                 .x_label("pose")
                 .y_label(u)

@@ -324,6 +324,8 @@ pub fn comparison_html(pg: &ComparisonPage<'_>) -> String {
         .iter()
         .find(|(m, (cal, _))| m.id == Some(MethodId::AxisKfTls) && !cal.sweeps.is_empty())
         .or_else(|| ok.iter().find(|(_, (cal, _))| !cal.sweeps.is_empty()));
+    // The sweep summaries and parameter entries are the JSON report's (its σ and
+    // verdict are not shown here, so σ is only a placeholder).
     if let Some((m, (cal, _))) = with_sweeps {
         let rep = CalibrationReport::new(pg.chain, cal, None, pg.summary.noise_floor_m, None, None);
         sweeps_section(&mut p, &rep.sweeps, Some(&m.name));
