@@ -1,9 +1,10 @@
 //! `urdfcal study`: Monte Carlo over seeded trials, every method against the bound.
 
 use crate::cmd::simulate::SimArgs;
-use crate::common::{CliError, CliResult, RobotArgs, ToolArgs};
+use crate::common::{write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
 use crate::table::Table;
 use serde_json::json;
+use std::path::PathBuf;
 use urdfcal::calibrate::compare::all_methods;
 use urdfcal::calibrate::study::{median_band, run_trials, Trial};
 use urdfcal::report::noise_floor_mean;
@@ -24,6 +25,13 @@ pub struct Args {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Also write a self-contained HTML report (inline charts, no network): the
+    /// verdict, the table and a box plot of each method's mean error over the trials.
+    #[arg(long, value_name = "FILE.html")]
+    html: Option<PathBuf>,
+    /// Also write a Markdown summary (verdict and table) for issues and pull requests.
+    #[arg(long, value_name = "FILE.md")]
+    markdown: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> CliResult {
@@ -38,6 +46,13 @@ pub fn run(a: Args) -> CliResult {
             "simulate it per seed (urdfcal simulate --scenario paper-experiment --seed N) and run compare on each",
         ));
     }
+    Files::new()
+        .input("--urdf", a.robot.urdf.as_deref())
+        .output("--html", a.html.as_deref())
+        .output("--markdown", a.markdown.as_deref())
+        .check()?;
+    crate::cmd::demo_html::check_folder("--html", a.html.as_deref())?;
+    crate::cmd::demo_html::check_folder("--markdown", a.markdown.as_deref())?;
     let opts = a.sim.options()?;
     let sigma = opts.noise_m;
     let methods = all_methods(sigma);
@@ -70,6 +85,53 @@ pub fn run(a: Args) -> CliResult {
         "--n-identify",
     )?;
     let rows = summarise(&trials);
+    if a.html.is_some() || a.markdown.is_some() {
+        let subtitle = format!(
+            "{} trials of scenario {} (seeds {}..{}), {} + {} poses, noise {} mm per axis",
+            a.trials,
+            a.sim.scenario,
+            a.sim.seed,
+            a.sim.seed + a.trials as u64 - 1,
+            opts.n_identify,
+            opts.n_validate,
+            a.sim.noise_mm
+        );
+        let floor = noise_floor_mean(sigma);
+        let title = "urdfcal Monte Carlo study";
+        let md = a.markdown.as_ref().map(|p| {
+            (
+                p,
+                urdfcal::export::html::study_markdown(
+                    &trials,
+                    &format!("{title}: {subtitle}"),
+                    floor,
+                ),
+            )
+        });
+        let html = a.html.as_ref().map(|p| {
+            (
+                p,
+                urdfcal::export::html::study_html(
+                    &trials,
+                    &urdfcal::export::html::StudyPage {
+                        title,
+                        subtitle: &subtitle,
+                        noise_floor_m: floor,
+                    },
+                ),
+            )
+        });
+        let outputs: Vec<Output> = md
+            .iter()
+            .chain(&html)
+            .map(|(p, t)| Output {
+                path: p,
+                bytes: t.as_bytes(),
+                in_place: false,
+            })
+            .collect();
+        write_all(&outputs)?;
+    }
     if a.json {
         let out = json!({
             "scenario": a.sim.scenario.as_str(),
