@@ -1,0 +1,349 @@
+//! `simulate`, `compare`, `plan` and `torques`: the library functions behind the CLI
+//! commands of those names, on arrays. The GIL is released while they run; the
+//! comparison runs its methods in parallel (rayon) as the CLI does.
+
+use crate::arrays::{matrix, rows};
+use crate::errors::{option, raise, LibError};
+use crate::robot::{chain_ends, Chain, Robot};
+use nalgebra::Vector3;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::sync::Arc;
+use urdfcal::calibrate::compare::{
+    all_methods, compare as lib_compare, paper_methods, CompareData,
+};
+use urdfcal::data::PoseSet;
+use urdfcal::sim::{paper_robot, random_robot, simulate as lib_simulate, SimOptions};
+use urdfcal::urdf::Urdf;
+
+/// Registers the functions of this module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(compare, m)?)?;
+    m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(torques, m)?)?;
+    Ok(())
+}
+
+/// A pose set as a dict of arrays: ``q``, ``x`` and, when known, ``x_true``.
+fn poses_dict<'py>(py: Python<'py>, p: &PoseSet) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let n = p.len();
+    d.set_item("q", matrix(py, p.q().to_vec(), n, p.dof())?)?;
+    let flat = |v: &[Vector3<f64>]| v.iter().flat_map(|x| [x.x, x.y, x.z]).collect::<Vec<f64>>();
+    d.set_item("x", matrix(py, flat(p.measured()), n, 3)?)?;
+    if let Some(t) = p.truth() {
+        d.set_item("x_true", matrix(py, flat(t), n, 3)?)?;
+    }
+    Ok(d)
+}
+
+/// Simulates a robot and its measurements (``urdfcal simulate``).
+///
+/// ``scenario``: ``paper`` (the paper's Baxter left arm, base -> left_wrist with the
+/// Table 3 tool), ``paper-table1`` (with the Table 1 truth) or ``random`` (a random
+/// truth around ``robot``'s chain ``base -> tip`` with ``tool``: origin and tool errors
+/// of σ ``sigma_pos`` metres, orientation errors of σ ``sigma_rot`` radians).
+/// ``noise`` is the measurement σ per axis (metres), ``tracker_noise`` the sweep points'.
+///
+/// Returns a dict: ``chain`` (the nominal :class:`Chain`), ``identify`` and
+/// ``validate`` (dicts of ``q``, ``x``, ``x_true`` arrays), ``nominal_parameters``,
+/// ``true_parameters`` (arrays in ``chain.parameter_names`` order), ``actual_urdf`` (the
+/// true robot as URDF text) and ``sweeps_csv`` (the sweeps file's text).
+#[pyfunction]
+#[pyo3(signature = (scenario = "paper", robot = None, base = None, tip = None, tool = (0.0, 0.0, 0.0), n_identify = 150, n_validate = 150, noise = 1e-3, tracker_noise = 2e-5, sweep_points = 60, sigma_pos = 2e-3, sigma_rot = 5e-3, seed = 0))]
+#[allow(clippy::too_many_arguments)]
+pub fn simulate<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    robot: Option<&Robot>,
+    base: Option<String>,
+    tip: Option<String>,
+    tool: (f64, f64, f64),
+    n_identify: usize,
+    n_validate: usize,
+    noise: f64,
+    tracker_noise: f64,
+    sweep_points: usize,
+    sigma_pos: f64,
+    sigma_rot: f64,
+    seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    for (k, v) in [
+        ("noise", noise),
+        ("tracker_noise", tracker_noise),
+        ("sigma_pos", sigma_pos),
+    ] {
+        crate::options::sigma_m(py, k, v)?;
+    }
+    if !(sigma_rot.is_finite() && (0.0..=1.0).contains(&sigma_rot)) {
+        return Err(option(
+            py,
+            format!("sigma_rot must be between 0 and 1 rad, got {sigma_rot}"),
+            None,
+        ));
+    }
+    let opts = SimOptions {
+        n_identify,
+        n_validate,
+        noise_m: noise,
+        tracker_noise_m: tracker_noise,
+        sweep_points,
+        seed,
+        ..SimOptions::default()
+    };
+    let urdf: Arc<Urdf> = robot.map_or_else(|| Arc::new(Urdf::baxter()), |r| r.urdf.clone());
+    let embedded = robot.is_none_or(|r| r.embedded);
+    let sim = match scenario {
+        "paper" | "paper-table1" => {
+            if !embedded || base.is_some() || tip.is_some() {
+                return Err(raise(
+                    py,
+                    "SimulationError",
+                    "the paper scenarios use the embedded Baxter's left arm (base -> left_wrist, tool of Table 3)",
+                    Some("use scenario='random' to simulate another robot or chain".into()),
+                ));
+            }
+            let table1 = scenario == "paper-table1";
+            py.detach(|| paper_robot(&urdf, table1).and_then(|r| lib_simulate(r, &opts)))
+        }
+        "random" => {
+            let (b, t) = chain_ends(&urdf, embedded, base, tip).map_err(|e| e.into_py(py))?;
+            let tool = Vector3::new(tool.0, tool.1, tool.2);
+            py.detach(|| {
+                random_robot(&urdf, &b, &t, tool, sigma_pos, sigma_rot, seed).and_then(|r| lib_simulate(r, &opts))
+            })
+        }
+        s => {
+            return Err(option(
+                py,
+                format!("scenario: unknown value '{s}'"),
+                Some("choose one of: paper, paper-table1, random".into()),
+            ))
+        }
+    }
+    .map_err(|e| LibError::from(e).into_py(py))?;
+    let d = PyDict::new(py);
+    let nominal = Arc::new(sim.robot.nominal.clone());
+    let chain = Chain::new(
+        py,
+        nominal,
+        Arc::new(sim.robot.chain.clone()),
+        sim.robot.nominal_params.tool(),
+    )?;
+    d.set_item("chain", Py::new(py, chain)?)?;
+    d.set_item("identify", poses_dict(py, &sim.identify)?)?;
+    d.set_item("validate", poses_dict(py, &sim.validate)?)?;
+    d.set_item(
+        "nominal_parameters",
+        PyArray1::from_slice(py, sim.robot.nominal_params.as_slice()),
+    )?;
+    d.set_item(
+        "true_parameters",
+        PyArray1::from_slice(py, sim.robot.true_params.as_slice()),
+    )?;
+    d.set_item("actual_urdf", &sim.robot.actual_text)?;
+    let mut csv = Vec::new();
+    urdfcal::data::write_sweeps(&mut csv, &sim.sweeps)
+        .map_err(|e| raise(py, "InternalError", e, None))?;
+    d.set_item("sweeps_csv", String::from_utf8_lossy(&csv).into_owned())?;
+    Ok(d)
+}
+
+/// Poses from arrays (no σ column).
+fn pose_set(
+    chain: &Chain,
+    name: &str,
+    q: &Bound<'_, PyAny>,
+    x: &Bound<'_, PyAny>,
+) -> PyResult<PoseSet> {
+    let (qs, n, _) = rows(
+        q,
+        &format!("{name} q"),
+        Some(chain.chain.dof()),
+        "one joint vector per row",
+    )?;
+    let (xs, nx, _) = rows(
+        x,
+        &format!("{name} x"),
+        Some(3),
+        "one measured x, y, z per row",
+    )?;
+    if nx != n {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "{name}: q has {n} rows but x has {nx}: one measured point per joint vector"
+        )));
+    }
+    let names: Vec<String> = chain
+        .chain
+        .joint_names()
+        .into_iter()
+        .map(String::from)
+        .collect();
+    let mut set = PoseSet::unmeasured(&format!("<{name} array>"), names, qs.as_slice().to_vec());
+    for (m, p) in set
+        .measured_mut()
+        .iter_mut()
+        .zip(xs.as_slice().chunks_exact(3))
+    {
+        *m = Vector3::new(p[0], p[1], p[2]);
+    }
+    Ok(set)
+}
+
+/// Runs every method on one data set (``urdfcal compare``): identification poses
+/// ``(q, x)``, validation poses ``(validate_q, validate_x)``, optional sweeps CSV path.
+///
+/// ``methods``: ``all`` or ``paper``. Returns a dict: ``before`` (the nominal model's
+/// errors on the validation poses) and ``methods``: one dict per method with ``name``
+/// and either ``validate`` (error statistics after, metres) and ``parameters`` (the
+/// full vector), or ``error`` (why it could not run).
+#[pyfunction]
+#[pyo3(signature = (chain, q, x, validate_q, validate_x, sigma = 1e-3, sweeps = None, methods = "all"))]
+#[allow(clippy::too_many_arguments)]
+pub fn compare<'py>(
+    py: Python<'py>,
+    chain: &Chain,
+    q: &Bound<'py, PyAny>,
+    x: &Bound<'py, PyAny>,
+    validate_q: &Bound<'py, PyAny>,
+    validate_x: &Bound<'py, PyAny>,
+    sigma: f64,
+    sweeps: Option<std::path::PathBuf>,
+    methods: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let sigma = urdfcal::data::sigma_floored(crate::options::sigma_m(py, "sigma", sigma)?);
+    let identify = pose_set(chain, "poses", q, x)?;
+    let validate = pose_set(chain, "validate", validate_q, validate_x)?;
+    let names = chain.chain.joint_names();
+    let sweeps = sweeps
+        .map(|p| {
+            py.detach(|| urdfcal::data::SweepSet::from_path(&p, Some(&names)))
+                .map_err(|e| LibError::from(e).into_py(py))
+        })
+        .transpose()?;
+    let specs = match methods {
+        "all" => all_methods(sigma),
+        "paper" => paper_methods(sigma),
+        s => {
+            return Err(option(
+                py,
+                format!("methods: unknown value '{s}'"),
+                Some("choose all or paper".into()),
+            ));
+        }
+    };
+    let data = CompareData {
+        identify: &identify,
+        validate: &validate,
+        sweeps: sweeps.as_ref(),
+        truth: None,
+        sigma_m: sigma,
+    };
+    let lib = &chain.chain;
+    let nominal = &chain.nominal;
+    let cmp = py.detach(|| lib_compare(lib, nominal, &data, &specs));
+    let json = py.import("json")?;
+    let to_py = |v: &urdfcal::report::ErrorSummary| -> PyResult<Bound<'py, PyAny>> {
+        json.call_method1("loads", (serde_json::to_string(v).expect("serialises"),))
+    };
+    let d = PyDict::new(py);
+    d.set_item("before", to_py(&cmp.before)?)?;
+    let list = pyo3::types::PyList::empty(py);
+    for m in &cmp.methods {
+        let md = PyDict::new(py);
+        md.set_item("name", &m.name)?;
+        match &m.result {
+            Ok((cal, summary)) => {
+                md.set_item("validate", to_py(summary)?)?;
+                md.set_item(
+                    "parameters",
+                    PyArray1::from_slice(py, cal.params.as_slice()),
+                )?;
+                md.set_item("estimated", cal.estimated.len())?;
+            }
+            Err(e) => md.set_item("error", e.to_string())?,
+        }
+        list.append(md)?;
+    }
+    d.set_item("methods", list)?;
+    d.set_item("skipped", cmp.skipped.clone())?;
+    Ok(d)
+}
+
+/// Plans ``poses`` joint vectors that identify the parameter groups ``params`` best
+/// (D-optimal, ``urdfcal plan``), chosen from ``candidates`` random joint vectors
+/// within the joint limits less ``margin`` radians. Returns a ``(poses, dof)`` array.
+#[pyfunction]
+#[pyo3(signature = (chain, poses = 40, candidates = 2000, params = None, margin = 0.0, seed = 0))]
+pub fn plan<'py>(
+    py: Python<'py>,
+    chain: &Chain,
+    poses: usize,
+    candidates: usize,
+    params: Option<&Bound<'py, PyAny>>,
+    margin: f64,
+    seed: u64,
+) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+    let cal = crate::options::options(py, urdfcal::Method::Lm, 1e-3, params, None)?;
+    let opts = urdfcal::plan::PlanOptions {
+        poses,
+        candidates,
+        limit_margin_rad: margin,
+        seed,
+        ..Default::default()
+    };
+    let (lib, nominal) = (&chain.chain, &chain.nominal);
+    let p = py
+        .detach(|| urdfcal::plan::plan(lib, nominal, &opts, &cal))
+        .map_err(|e| LibError::from(e).into_py(py))?;
+    matrix(py, p.poses.q().to_vec(), p.poses.len(), lib.dof())
+}
+
+/// Gravity torques (N·m, or N for prismatic joints) at every row of ``q`` (``urdfcal
+/// torques``): the URDF's link masses, ``gravity`` in the base frame (m/s²) and an
+/// optional payload of ``payload_mass`` kg at ``payload_point`` (tip frame, metres;
+/// default the tool point). Returns ``(N, dof)``.
+#[pyfunction]
+#[pyo3(signature = (chain, q, gravity = (0.0, 0.0, -9.81), payload_mass = None, payload_point = None))]
+pub fn torques<'py>(
+    py: Python<'py>,
+    chain: &Chain,
+    q: &Bound<'py, PyAny>,
+    gravity: (f64, f64, f64),
+    payload_mass: Option<f64>,
+    payload_point: Option<(f64, f64, f64)>,
+) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+    let dof = chain.chain.dof();
+    let (qs, n, _) = rows(q, "q", Some(dof), "one joint vector per row")?;
+    if let Some(m) = payload_mass.filter(|m| !(m.is_finite() && *m >= 0.0)) {
+        return Err(option(
+            py,
+            format!("payload_mass must be a non-negative number of kg, got {m}"),
+            None,
+        ));
+    }
+    let payload = payload_mass.map(|mass| urdfcal::model::Payload {
+        mass,
+        point: payload_point.map(|p| Vector3::new(p.0, p.1, p.2)),
+    });
+    let g = Vector3::new(gravity.0, gravity.1, gravity.2);
+    let (urdf, lib, params) = (&chain.urdf, &chain.chain, chain.nominal.as_slice());
+    let slice = qs.as_slice();
+    let out = py
+        .detach(|| -> Result<Vec<f64>, urdfcal::model::GravityError> {
+            let model = urdfcal::model::MassModel::new(urdf, lib)?;
+            let mut gt = model.at(lib, params, g, payload)?;
+            let mut out = vec![0.0; n * dof];
+            for (qr, o) in slice
+                .chunks_exact(dof.max(1))
+                .zip(out.chunks_exact_mut(dof.max(1)))
+            {
+                gt.torques(qr, o);
+            }
+            Ok(out)
+        })
+        .map_err(|e| raise(py, "UrdfError", e, None))?;
+    matrix(py, out, n, dof)
+}
