@@ -300,7 +300,15 @@ pub fn calibrate(
         .map(|(vq, vx)| pose_set(py, lib, "validate", &vq, &vx, None))
         .transpose()?;
     let sweeps = sweeps
-        .map(|p| read_sweeps(py, &p, lib, &urdfcal::data::ReadOptions::default()))
+        .map(|p| {
+            read_sweeps(
+                py,
+                "sweeps",
+                &p,
+                lib,
+                &urdfcal::data::ReadOptions::default(),
+            )
+        })
         .transpose()?;
     let inp = Inputs {
         urdf: chain.urdf.clone(),
@@ -315,26 +323,42 @@ pub fn calibrate(
     run(py, inp, opts, force)
 }
 
+/// A data error with its hint naming the argument that gave the file (the CLI's
+/// `at_flag`: `... (in the file of poses)`).
+fn at_arg(py: Python<'_>, arg: &str, e: urdfcal::data::DataError) -> PyErr {
+    let (message, hint) = crate::errors::data_message(e);
+    raise(
+        py,
+        "DataError",
+        message,
+        hint.map(|h| format!("{h} (in the file of {arg})")),
+    )
+}
+
+/// Reads a sweeps file of `chain`'s joints.
 fn read_sweeps(
     py: Python<'_>,
+    arg: &str,
     path: &std::path::Path,
     chain: &LibChain,
     read: &urdfcal::data::ReadOptions,
 ) -> PyResult<SweepSet> {
     let names = chain.joint_names();
     py.detach(|| SweepSet::from_path_with(path, Some(&names), read))
-        .map_err(|e| LibError::from(e).into_py(py))
+        .map_err(|e| at_arg(py, arg, e))
 }
 
+/// Reads a poses file (with measured positions) of `chain`'s joints.
 fn read_poses(
     py: Python<'_>,
+    arg: &str,
     path: &std::path::Path,
     chain: &LibChain,
     read: &urdfcal::data::ReadOptions,
 ) -> PyResult<PoseSet> {
     let names = chain.joint_names();
     py.detach(|| PoseSet::from_path_with(path, &names, read))
-        .map_err(|e| LibError::from(e).into_py(py))
+        .map_err(|e| at_arg(py, arg, e))
 }
 
 /// The CLI's mapping options (`--columns`, `--joint-map`, `--angles`, `--units`,
@@ -476,7 +500,7 @@ pub fn calibrate_files(
     let opts = options(py, m, sigma, params, options_kw)?;
     let read = read_options(py, &chain.chain, columns, joint_map, angles, units, couple)?;
     let poses = poses
-        .map(|p| read_poses(py, &p, &chain.chain, &read))
+        .map(|p| read_poses(py, "poses", &p, &chain.chain, &read))
         .transpose()?;
     if m.needs_poses() && poses.is_none() {
         return Err(raise(
@@ -495,10 +519,10 @@ pub fn calibrate_files(
         ));
     }
     let sweeps = sweeps
-        .map(|p| read_sweeps(py, &p, &chain.chain, &read))
+        .map(|p| read_sweeps(py, "sweeps", &p, &chain.chain, &read))
         .transpose()?;
     let validate = validate
-        .map(|p| read_poses(py, &p, &chain.chain, &read))
+        .map(|p| read_poses(py, "validate", &p, &chain.chain, &read))
         .transpose()?;
     let inp = Inputs {
         urdf: chain.urdf.clone(),

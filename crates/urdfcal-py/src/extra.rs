@@ -41,7 +41,7 @@ fn poses_dict<'py>(py: Python<'py>, p: &PoseSet) -> PyResult<Bound<'py, PyDict>>
 
 /// Simulates a robot and its measurements (``urdfcal simulate``).
 ///
-/// ``scenario``: ``paper`` (the paper's Baxter left arm, base -> left_wrist with the
+/// ``scenario``: ``paper-table3`` (the paper's Baxter left arm, base -> left_wrist with the
 /// Table 3 tool), ``paper-table1`` (with the Table 1 truth) or ``random`` (a random
 /// truth around ``robot``'s chain ``base -> tip`` with ``tool``: origin and tool errors
 /// of σ ``sigma_pos`` metres, orientation errors of σ ``sigma_rot`` radians).
@@ -52,7 +52,7 @@ fn poses_dict<'py>(py: Python<'py>, p: &PoseSet) -> PyResult<Bound<'py, PyDict>>
 /// ``true_parameters`` (arrays in ``chain.parameter_names`` order), ``actual_urdf`` (the
 /// true robot as URDF text) and ``sweeps_csv`` (the sweeps file's text).
 #[pyfunction]
-#[pyo3(signature = (scenario = "paper", robot = None, base = None, tip = None, tool = (0.0, 0.0, 0.0), n_identify = 150, n_validate = 150, noise = 1e-3, tracker_noise = 2e-5, sweep_points = 60, sigma_pos = 2e-3, sigma_rot = 5e-3, seed = 0))]
+#[pyo3(signature = (scenario = "paper-table3", robot = None, base = None, tip = None, tool = (0.0, 0.0, 0.0), n_identify = 150, n_validate = 150, noise = 1e-3, tracker_noise = 2e-5, sweep_points = 60, sigma_pos = 2e-3, sigma_rot = 5e-3, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -96,7 +96,7 @@ pub fn simulate<'py>(
     let urdf: Arc<Urdf> = robot.map_or_else(|| Arc::new(Urdf::baxter()), |r| r.urdf.clone());
     let embedded = robot.is_none_or(|r| r.embedded);
     let sim = match scenario {
-        "paper" | "paper-table1" => {
+        "paper-table3" | "paper-table1" => {
             if !embedded || base.is_some() || tip.is_some() {
                 return Err(raise(
                     py,
@@ -119,7 +119,7 @@ pub fn simulate<'py>(
             return Err(option(
                 py,
                 format!("scenario: unknown value '{s}'"),
-                Some("choose one of: paper, paper-table1, random".into()),
+                Some("choose one of: paper-table3, paper-table1, random".into()),
             ))
         }
     }
