@@ -1,6 +1,6 @@
 //! `simulate`, `compare`, `plan` and `torques`: the library functions behind the CLI
-//! commands of those names, on arrays. The GIL is released while they run; the
-//! comparison runs its methods in parallel (rayon) as the CLI does.
+//! commands of those names, on arrays, and `study` (seeded simulation trials, in
+//! parallel with rayon as `urdfcal study`). The GIL is released while they run.
 
 use crate::arrays::{matrix, rows};
 use crate::errors::{option, raise, LibError};
@@ -23,6 +23,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(torques, m)?)?;
+    m.add_function(wrap_pyfunction!(study, m)?)?;
     Ok(())
 }
 
@@ -346,4 +347,142 @@ pub fn torques<'py>(
         })
         .map_err(|e| raise(py, "UrdfError", e, None))?;
     matrix(py, out, n, dof)
+}
+
+/// Runs ``trials`` seeded simulation trials (seeds ``seed, seed + 1, ...``) in parallel,
+/// every method on each (``urdfcal study``); the scenario and simulation arguments as
+/// :func:`simulate`.
+///
+/// Returns a dict: ``trials`` (per trial: ``seed``, ``before`` and per method ``name``
+/// with ``validate`` error statistics or ``error``) and ``rows`` (per method: ``name``,
+/// ``vs_measured_mean_m`` and ``vs_truth_mean_m`` as ``(median, p5, p95)`` over the
+/// trials, ``failed``: how many trials it could not run; first the nominal model's row,
+/// as the CLI's table).
+#[pyfunction]
+#[pyo3(signature = (scenario = "paper-table3", robot = None, base = None, tip = None, tool = (0.0, 0.0, 0.0), trials = 100, n_identify = 150, n_validate = 150, noise = 1e-3, sigma_pos = 2e-3, sigma_rot = 5e-3, seed = 0))]
+#[allow(clippy::too_many_arguments)]
+pub fn study<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    robot: Option<&Robot>,
+    base: Option<String>,
+    tip: Option<String>,
+    tool: (f64, f64, f64),
+    trials: usize,
+    n_identify: usize,
+    n_validate: usize,
+    noise: f64,
+    sigma_pos: f64,
+    sigma_rot: f64,
+    seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    use urdfcal::calibrate::study::{median_band, run_trials};
+    if trials == 0 {
+        return Err(option(py, "trials must be at least 1, got 0", None));
+    }
+    for (k, v) in [("noise", noise), ("sigma_pos", sigma_pos)] {
+        crate::options::sigma_m(py, k, v)?;
+    }
+    let opts = SimOptions {
+        n_identify,
+        n_validate,
+        noise_m: noise,
+        seed,
+        ..SimOptions::default()
+    };
+    let methods = all_methods(urdfcal::data::sigma_floored(noise));
+    let urdf: Arc<Urdf> = robot.map_or_else(|| Arc::new(Urdf::baxter()), |r| r.urdf.clone());
+    let embedded = robot.is_none_or(|r| r.embedded);
+    let tool = Vector3::new(tool.0, tool.1, tool.2);
+    let result = match scenario {
+        "paper-table3" | "paper-table1" => {
+            if !embedded || base.is_some() || tip.is_some() {
+                return Err(raise(
+                    py,
+                    "SimulationError",
+                    "the paper scenarios use the embedded Baxter's left arm (base -> left_wrist, tool of Table 3)",
+                    Some("use scenario='random' to simulate another robot or chain".into()),
+                ));
+            }
+            let table1 = scenario == "paper-table1";
+            py.detach(|| run_trials(|_| paper_robot(&urdf, table1), &opts, &methods, seed, trials, || {}))
+        }
+        "random" => {
+            let (b, t) = chain_ends(&urdf, embedded, base, tip).map_err(|e| e.into_py(py))?;
+            py.detach(|| {
+                run_trials(
+                    |s| random_robot(&urdf, &b, &t, tool, sigma_pos, sigma_rot, s),
+                    &opts,
+                    &methods,
+                    seed,
+                    trials,
+                    || {},
+                )
+            })
+        }
+        s => {
+            return Err(option(
+                py,
+                format!("scenario: unknown value '{s}'"),
+                Some("choose one of: paper-table3, paper-table1, random".into()),
+            ))
+        }
+    }
+    .map_err(|e| LibError::from(e).into_py(py))?;
+    let json = py.import("json")?;
+    let to_py = |v: &urdfcal::report::ErrorSummary| -> PyResult<Bound<'py, PyAny>> {
+        json.call_method1("loads", (serde_json::to_string(v).expect("serialises"),))
+    };
+    let list = pyo3::types::PyList::empty(py);
+    for t in &result {
+        let td = PyDict::new(py);
+        td.set_item("seed", t.seed)?;
+        td.set_item("before", to_py(&t.before)?)?;
+        let ms = pyo3::types::PyList::empty(py);
+        for m in &t.methods {
+            let md = PyDict::new(py);
+            md.set_item("name", &m.name)?;
+            match &m.result {
+                Ok((_, summary)) => md.set_item("validate", to_py(summary)?)?,
+                Err(e) => md.set_item("error", e.to_string())?,
+            }
+            ms.append(md)?;
+        }
+        td.set_item("methods", ms)?;
+        list.append(td)?;
+    }
+    let rows = pyo3::types::PyList::empty(py);
+    let before: Vec<f64> = result.iter().map(|t| t.before.vs_measured.mean_m).collect();
+    let before_truth: Vec<f64> = result
+        .iter()
+        .filter_map(|t| t.before.vs_truth.map(|s| s.mean_m))
+        .collect();
+    let rd = PyDict::new(py);
+    rd.set_item("name", "nominal (before)")?;
+    rd.set_item("vs_measured_mean_m", median_band(&before))?;
+    rd.set_item("vs_truth_mean_m", median_band(&before_truth))?;
+    rd.set_item("failed", 0)?;
+    rows.append(rd)?;
+    for spec in &methods {
+        let ok: Vec<_> = result
+            .iter()
+            .filter_map(|t| t.methods.iter().find(|m| m.name == spec.name))
+            .filter_map(|m| m.result.as_ref().ok())
+            .collect();
+        let meas: Vec<f64> = ok.iter().map(|(_, s)| s.vs_measured.mean_m).collect();
+        let truth: Vec<f64> = ok
+            .iter()
+            .filter_map(|(_, s)| s.vs_truth.map(|v| v.mean_m))
+            .collect();
+        let rd = PyDict::new(py);
+        rd.set_item("name", &spec.name)?;
+        rd.set_item("vs_measured_mean_m", median_band(&meas))?;
+        rd.set_item("vs_truth_mean_m", median_band(&truth))?;
+        rd.set_item("failed", result.len() - ok.len())?;
+        rows.append(rd)?;
+    }
+    let d = PyDict::new(py);
+    d.set_item("trials", list)?;
+    d.set_item("rows", rows)?;
+    Ok(d)
 }

@@ -164,3 +164,18 @@ def test_gil_released_threads_agree():
         many = list(ex.map(lambda _: urdfcal.calibrate(chain, ident["q"], ident["x"]).parameter_vector, range(3)))
     for m in many:
         assert np.array_equal(m, one)
+
+
+def test_study_equals_cli(cli):
+    """urdfcal.study runs the same seeded trials as `urdfcal study` (in parallel; the
+    rows are the same medians and bands to 1e-12)."""
+    r = cli("study", "--trials", 3, "--n-identify", 60, "--n-validate", 40, "--seed", 5, "--json")
+    rows = json.loads(r.stdout)["rows"]
+    st = urdfcal.study(trials=3, n_identify=60, n_validate=40, seed=5)
+    assert [t["seed"] for t in st["trials"]] == [5, 6, 7]
+    assert [row["name"] for row in st["rows"]] == [row["name"] for row in rows]
+    for mine, theirs in zip(st["rows"], rows):
+        assert mine["failed"] == theirs["failed"]
+        for key in ("vs_measured_mean_m", "vs_truth_mean_m"):
+            got = dict(zip(("median", "p5", "p95"), mine[key]))
+            close(theirs[key], got, f"{mine['name']}.{key}")

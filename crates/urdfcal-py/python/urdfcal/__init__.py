@@ -34,6 +34,7 @@ from ._urdfcal import (
     compare,
     plan,
     simulate,
+    study,
     torques,
 )
 
@@ -47,6 +48,7 @@ __all__ = [
     "compare",
     "plan",
     "torques",
+    "study",
     "Error",
     "UrdfError",
     "ChainError",
