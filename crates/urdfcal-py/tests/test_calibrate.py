@@ -170,7 +170,8 @@ def test_study_equals_cli(cli):
     """urdfcal.study runs the same seeded trials as `urdfcal study` (in parallel; the
     rows are the same medians and bands to 1e-12)."""
     r = cli("study", "--trials", 3, "--n-identify", 60, "--n-validate", 40, "--seed", 5, "--json")
-    rows = json.loads(r.stdout)["rows"]
+    # The CLI's table adds the estimation bounds' rows; study returns the methods'.
+    rows = [row for row in json.loads(r.stdout)["rows"] if not row["name"].startswith("estimation bound")]
     st = urdfcal.study(trials=3, n_identify=60, n_validate=40, seed=5)
     assert [t["seed"] for t in st["trials"]] == [5, 6, 7]
     assert [row["name"] for row in st["rows"]] == [row["name"] for row in rows]
