@@ -38,6 +38,9 @@ pub struct Calibration {
     cal: LibCalibration,
     kin: Kinematics,
     report_json: String,
+    report: CalibrationReport,
+    edits: Vec<urdfcal::urdf::write::OriginEdit>,
+    source: String,
     urdf_text: String,
     usable: bool,
     notes: Vec<String>,
@@ -94,10 +97,7 @@ fn measurement_frame(
 }
 
 /// Everything after the inputs are read, without the GIL.
-fn flow(
-    inp: &Inputs,
-    mut opts: CalibrateOptions,
-) -> Result<(LibCalibration, String, String, Usability, Vec<String>), LibError> {
+fn flow(inp: &Inputs, mut opts: CalibrateOptions, force: bool) -> Result<Flow, LibError> {
     let chain = &inp.chain;
     let method = opts.method;
     if method.needs_poses() && inp.poses.is_none() {
@@ -149,49 +149,76 @@ fn flow(
         opts.sigma_m,
         frame.as_ref(),
     );
-    report.usability = Some(verdict.clone());
+    // As the CLI: the outputs are written for a usable fit or with --force, and the
+    // report says which.
+    let refused = !verdict.usable;
+    let writes = !refused || force;
+    report.usability = Some(Usability {
+        forced: refused && force,
+        ..verdict.clone()
+    });
     report.frame_check = frame;
     report.urdf_file = Some(inp.urdf.file_name.clone());
-    report.out_file = inp.out_file.clone().filter(|_| verdict.usable);
+    report.out_file = inp.out_file.clone().filter(|_| writes);
     report.fingerprint = Some(Fingerprints::new(
         inp.urdf.source(),
         chain,
         &inp.tool,
-        verdict.usable.then_some(text.as_str()),
+        writes.then_some(text.as_str()),
     ));
     let json = serde_json::to_string_pretty(&report).expect("report serialises");
-    Ok((cal, text, json, verdict, notes))
+    Ok(Flow {
+        cal,
+        text,
+        report,
+        json,
+        verdict,
+        notes,
+        edits,
+    })
+}
+
+/// What [`flow`] produced.
+struct Flow {
+    cal: LibCalibration,
+    text: String,
+    report: CalibrationReport,
+    json: String,
+    verdict: Usability,
+    notes: Vec<String>,
+    edits: Vec<urdfcal::urdf::write::OriginEdit>,
 }
 
 /// Runs the flow and applies the verdict (`force`).
 fn run(py: Python<'_>, inp: Inputs, opts: CalibrateOptions, force: bool) -> PyResult<Calibration> {
     let method = opts.method;
-    let (cal, text, mut json, verdict, notes) =
-        py.detach(|| flow(&inp, opts)).map_err(|e| e.into_py(py))?;
-    if !verdict.usable {
-        if !force {
-            let mut hint = vec!["likely causes, most likely first:".to_string()];
-            for (k, c) in verdict.causes.iter().enumerate() {
-                hint.push(format!("  {}. {c}", k + 1));
-            }
-            hint.push("force=True returns the calibration anyway".into());
-            return Err(unusable(
-                py,
-                format!(
-                    "the fit ({}) is not usable: {}",
-                    method.as_str(),
-                    verdict.reasons.join("; ")
-                ),
-                hint.join("\n"),
-                verdict.causes.clone(),
-            ));
+    let Flow {
+        cal,
+        text,
+        report,
+        json,
+        verdict,
+        notes,
+        edits,
+    } = py
+        .detach(|| flow(&inp, opts, force))
+        .map_err(|e| e.into_py(py))?;
+    if !verdict.usable && !force {
+        let mut hint = vec!["likely causes, most likely first:".to_string()];
+        for (k, c) in verdict.causes.iter().enumerate() {
+            hint.push(format!("  {}. {c}", k + 1));
         }
-        // As the CLI's --force: the report says so.
-        let mut v: serde_json::Value = serde_json::from_str(&json).expect("own JSON");
-        if let Some(u) = v.get_mut("usability").and_then(|u| u.as_object_mut()) {
-            u.insert("forced".into(), serde_json::Value::Bool(true));
-        }
-        json = serde_json::to_string_pretty(&v).expect("report serialises");
+        hint.push("force=True returns the calibration anyway".into());
+        return Err(unusable(
+            py,
+            format!(
+                "the fit ({}) is not usable: {}",
+                method.as_str(),
+                verdict.reasons.join("; ")
+            ),
+            hint.join("\n"),
+            verdict.causes.clone(),
+        ));
     }
     let warnings = py.import("warnings")?;
     for n in &notes {
@@ -203,6 +230,9 @@ fn run(py: Python<'_>, inp: Inputs, opts: CalibrateOptions, force: bool) -> PyRe
         cal,
         kin,
         report_json: json,
+        report,
+        edits,
+        source: inp.urdf.file_name.clone(),
         urdf_text: text,
         usable: verdict.usable,
         notes,
@@ -544,16 +574,10 @@ pub fn calibrate_files(
     Ok(cal)
 }
 
-/// Writes `bytes` to `path` atomically (a temporary file beside it, then a rename).
+/// Writes `bytes` to `path` atomically (the library's `write_atomic`, as the CLI).
 fn write_file(py: Python<'_>, path: &std::path::Path, bytes: &[u8]) -> PyResult<()> {
-    let tmp = path.with_extension(format!(
-        "{}.urdfcal-tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    std::fs::write(&tmp, bytes)
-        .and_then(|()| std::fs::rename(&tmp, path))
+    py.detach(|| urdfcal::urdf::write_atomic(path, bytes))
         .map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
             raise(
                 py,
                 "Error",
@@ -627,6 +651,36 @@ impl Calibration {
         let d = PyDict::new(py);
         d.set_item("origins", self.report(py)?.get_item("origins")?)?;
         Ok(d)
+    }
+
+    /// A Markdown summary for issues and pull requests (``calibrate --markdown``): the
+    /// verdict in one line, the error table and the changed parameters (mm, mrad).
+    fn markdown(&self) -> String {
+        urdfcal::export::calibration_markdown(&self.report)
+    }
+
+    /// The corrected origins as xacro properties (``calibrate --xacro-properties``).
+    fn xacro_properties(&self, py: Python<'_>) -> PyResult<String> {
+        urdfcal::export::xacro_properties(&self.edits, &self.source).map_err(|e| {
+            raise(
+                py,
+                "UrdfError",
+                format!("xacro_properties: {e}"),
+                Some("rename one of the joints in the URDF".into()),
+            )
+        })
+    }
+
+    /// The corrected origins as YAML (``calibrate --yaml``).
+    fn yaml_properties(&self, py: Python<'_>) -> PyResult<String> {
+        urdfcal::export::yaml_properties(&self.edits, &self.source).map_err(|e| {
+            raise(
+                py,
+                "UrdfError",
+                format!("yaml: {e}"),
+                Some("rename one of the joints in the URDF".into()),
+            )
+        })
     }
 
     /// Whether the fit passed the usability verdict (False only with ``force=True``).

@@ -180,3 +180,56 @@ def test_study_equals_cli(cli):
         for key in ("vs_measured_mean_m", "vs_truth_mean_m"):
             got = dict(zip(("median", "p5", "p95"), mine[key]))
             close(theirs[key], got, f"{mine['name']}.{key}")
+
+
+def test_text_outputs_equal_cli(cli, work):
+    """markdown(), xacro_properties(), yaml_properties() are the CLI's --markdown,
+    --xacro-properties and --yaml files."""
+    cli("calibrate", "--urdf", work / "nominal.urdf", *CHAIN, "--poses", work / "identify.csv",
+        "--out", work / "o.urdf", "--markdown", work / "s.md", "--xacro-properties", work / "p.xacro",
+        "--yaml", work / "p.yaml")
+    cal = urdfcal.calibrate_files(urdf=work / "nominal.urdf", base="base", tip="left_wrist",
+                                  poses=work / "identify.csv", out=work / "o.urdf2")
+    assert cal.xacro_properties() == (work / "p.xacro").read_text()
+    assert cal.yaml_properties() == (work / "p.yaml").read_text()
+    md = (work / "s.md").read_text()
+    assert cal.markdown().replace("o.urdf2", "o.urdf") == md
+
+
+def test_forced_report_equals_cli(cli, work):
+    """A refused fit with force: the report (forced, the written URDF's fingerprint)
+    equals `calibrate --force`'s."""
+    lines = (work / "identify.csv").read_text().splitlines()
+    cells = [r.split(",") for r in lines[1:]]
+    shuffled = [c[:7] + cells[(i + 7) % len(cells)][7:] for i, c in enumerate(cells)]
+    (work / "bad.csv").write_text("\n".join([lines[0]] + [",".join(c) for c in shuffled]) + "\n")
+    r = cli("calibrate", "--urdf", work / "nominal.urdf", *CHAIN, "--poses", work / "bad.csv",
+            "--out", work / "cli.urdf", "--force", "--json", check=False)
+    assert r.returncode == 3
+    theirs = json.loads(r.stdout)
+    cal = urdfcal.calibrate_files(urdf=work / "nominal.urdf", base="base", tip="left_wrist",
+                                  poses=work / "bad.csv", out=work / "py.urdf", force=True)
+    mine = cal.report
+    assert mine["usability"]["forced"] is True and not cal.usable
+    assert theirs.pop("out_file").endswith("cli.urdf") and mine.pop("out_file").endswith("py.urdf")
+    close(theirs, mine)
+    assert (work / "py.urdf").read_bytes() == (work / "cli.urdf").read_bytes()
+
+
+def test_gil_is_released():
+    """While a study runs in a thread, the main thread keeps running Python code."""
+    import threading
+    import time
+
+    done = threading.Event()
+    t = threading.Thread(target=lambda: (urdfcal.study(trials=12, n_identify=60, n_validate=20), done.set()))
+    start = time.perf_counter()
+    t.start()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    t.join()
+    elapsed = time.perf_counter() - start
+    # With the GIL held for the whole study, the loop would run once or twice.
+    assert ticks >= 10, (ticks, elapsed)

@@ -109,6 +109,12 @@ class Calibration:
     @property
     def urdf(self) -> str:
         """The corrected URDF text (byte-exact patch of the input)."""
+    def markdown(self) -> str:
+        """A Markdown summary (calibrate --markdown)."""
+    def xacro_properties(self) -> str:
+        """The corrected origins as xacro properties (calibrate --xacro-properties)."""
+    def yaml_properties(self) -> str:
+        """The corrected origins as YAML (calibrate --yaml)."""
     def write_urdf(self, path: _Path) -> None:
         """Writes the corrected URDF to path (atomically)."""
     def predict(self, q: _Array) -> _F64:
