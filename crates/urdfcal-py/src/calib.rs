@@ -497,6 +497,7 @@ pub fn calibrate_files(
             let u = py
                 .detach(|| Urdf::from_file(p))
                 .map_err(|e| LibError::from(e).into_py(py))?;
+            crate::checks::urdf(&u).map_err(|e| e.into_py(py))?;
             crate::robot::Robot {
                 urdf: Arc::new(u),
                 embedded: false,

@@ -11,6 +11,7 @@
 
 mod arrays;
 mod calib;
+mod checks;
 mod errors;
 mod extra;
 mod options;

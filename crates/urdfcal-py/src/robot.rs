@@ -27,12 +27,14 @@ pub struct Robot {
 
 #[pymethods]
 impl Robot {
-    /// Reads a URDF file. Raises :class:`UrdfError` naming the file, line and element.
+    /// Reads a URDF file. Raises :class:`UrdfError` naming the file, line and element
+    /// (also for an origin beyond the CLI's plausibility limits: 100 m, 1e4 rad).
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Robot> {
         let urdf = py
             .detach(|| Urdf::from_file(&path))
             .map_err(|e| LibError::from(e).into_py(py))?;
+        crate::checks::urdf(&urdf).map_err(|e| e.into_py(py))?;
         Ok(Robot {
             urdf: Arc::new(urdf),
             embedded: false,
@@ -44,6 +46,7 @@ impl Robot {
     #[pyo3(signature = (xml, file_name = "<string>"))]
     fn from_string(py: Python<'_>, xml: &str, file_name: &str) -> PyResult<Robot> {
         let urdf = Urdf::parse(xml, file_name).map_err(|e| LibError::from(e).into_py(py))?;
+        crate::checks::urdf(&urdf).map_err(|e| e.into_py(py))?;
         Ok(Robot {
             urdf: Arc::new(urdf),
             embedded: false,

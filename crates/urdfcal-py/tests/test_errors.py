@@ -1,5 +1,7 @@
 """Every exception type, with the CLI's message and hint where the CLI has the case."""
 
+import pathlib
+
 import numpy as np
 import pytest
 
@@ -125,3 +127,16 @@ def test_never_overwrites_an_input(work):
     with pytest.raises(urdfcal.OptionError, match="is an input"):
         urdfcal.calibrate_files(urdf=work / "nominal.urdf", base="base", tip="left_wrist",
                                 poses=work / "identify.csv", out=work / "identify.csv")
+
+
+def test_implausible_origin_as_cli(cli, tmp_path):
+    text = (pathlib.Path(__file__).resolve().parents[2] / "urdfcal" / "tests" / "data" / "test_robot.urdf").read_text()
+    bad = tmp_path / "far.urdf"
+    import re
+    bad.write_text(re.sub(r'xyz="[^"]*"', 'xyz="0 0 250"', text, count=1))
+    with pytest.raises(urdfcal.UrdfError) as e:
+        urdfcal.Robot.from_file(bad)
+    r = cli("info", "--urdf", bad, check=False)
+    assert r.returncode == 2
+    assert cli_error(r) == (e.value.message, e.value.hint)
+    assert "plausibility limit of 100 m" in e.value.message
