@@ -1,7 +1,5 @@
 """Every exception type, with the CLI's message and hint where the CLI has the case."""
 
-import pathlib
-
 import numpy as np
 import pytest
 
@@ -130,10 +128,13 @@ def test_never_overwrites_an_input(work):
 
 
 def test_implausible_origin_as_cli(cli, tmp_path):
-    text = (pathlib.Path(__file__).resolve().parents[2] / "urdfcal" / "tests" / "data" / "test_robot.urdf").read_text()
     bad = tmp_path / "far.urdf"
-    import re
-    bad.write_text(re.sub(r'xyz="[^"]*"', 'xyz="0 0 250"', text, count=1))
+    bad.write_text(
+        '<robot name="r">\n  <link name="a"/>\n  <link name="b"/>\n'
+        '  <joint name="j" type="revolute">\n    <parent link="a"/>\n    <child link="b"/>\n'
+        '    <origin xyz="0 0 250"/>\n    <axis xyz="0 0 1"/>\n'
+        '    <limit lower="-1" upper="1" effort="1" velocity="1"/>\n  </joint>\n</robot>\n'
+    )
     with pytest.raises(urdfcal.UrdfError) as e:
         urdfcal.Robot.from_file(bad)
     r = cli("info", "--urdf", bad, check=False)
