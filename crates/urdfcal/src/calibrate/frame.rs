@@ -121,7 +121,9 @@ pub fn check_frame(
         return None;
     }
     let kin = chain.kinematics(params.as_slice());
-    let p: Vec<Vector3<f64>> = (0..n).map(|i| kin.tool_position(poses.joints(i))).collect();
+    let p: Vec<Vector3<f64>> = (0..n)
+        .map(|i| kin.target_position(poses.joints(i), poses.target_of(i)))
+        .collect();
     let z = poses.measured();
     let sig = poses.sigmas(sigma_m);
     if sig.iter().any(|s| !(s.is_finite() && *s > 0.0)) {

@@ -162,7 +162,7 @@ pub(super) fn select_on_data(
     let typical_sigma = median(sigma);
 
     // Structural rank over random joint vectors.
-    let random = random_poses(chain, candidates.len() + 20);
+    let random = random_poses(chain, candidates.len() + 20).measured_like(poses);
     let random_points = PointMeasurements::new(&random, vec![typical_sigma; random.len()]);
     let structural_rank = scaled_rank(
         &jacobian(chain, start, candidates, &random_points, priors, params)?,

@@ -423,7 +423,7 @@ fn run_lm(
     let priors = data.priors.priors();
     for &(b, weight) in &rep.downweighted {
         if b < n_poses {
-            let p = kin.tool_position(poses.joints(b));
+            let p = kin.target_position(poses.joints(b), poses.target_of(b));
             downweighted.push(DownweightedPose {
                 pose: b,
                 line: poses.lines[b],

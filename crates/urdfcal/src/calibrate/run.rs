@@ -78,17 +78,20 @@ pub fn calibrate(
 }
 
 /// `√(Σ_i ‖(p_i − z_i)/σ_i‖² / (3n − k))` at the estimate (see
-/// [`Calibration::residual_scale`]).
+/// [`Calibration::residual_scale`]); with measured orientations each pose adds
+/// `‖Log(R_mᵀR_p)/σ_rot‖²` and 3 rows.
 fn residual_scale(chain: &Chain, cal: &Calibration, poses: &PoseSet, sigma_m: f64) -> Option<f64> {
-    let dof = (3 * poses.len()).checked_sub(cal.estimated.len())?;
+    let rows = if poses.orientations().is_some() { 6 } else { 3 };
+    let dof = (rows * poses.len()).checked_sub(cal.estimated.len())?;
     if dof == 0 || poses.measured().len() != poses.len() {
         return None;
     }
     let kin = chain.kinematics(cal.params.as_slice());
     let chi2: f64 = (0..poses.len())
         .map(|i| {
-            let r = kin.tool_position(poses.joints(i)) - poses.measured()[i];
+            let r = kin.target_position(poses.joints(i), poses.target_of(i)) - poses.measured()[i];
             (r / poses.sigma_of(i, sigma_m)).norm_squared()
+                + crate::report::orientation_chi2(&kin, poses, i)
         })
         .sum();
     Some((chi2 / dof as f64).sqrt())

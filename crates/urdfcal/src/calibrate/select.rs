@@ -186,7 +186,9 @@ pub fn cross_validate(
                     let kin = chain.kinematics(cal.params.as_slice());
                     sq += (0..test.len())
                         .map(|i| {
-                            (kin.tool_position(test.joints(i)) - test.measured[i]).norm_squared()
+                            (kin.target_position(test.joints(i), test.target_of(i))
+                                - test.measured[i])
+                                .norm_squared()
                         })
                         .sum::<f64>();
                     per_fold.push(cal.estimated.len());

@@ -167,7 +167,7 @@ fn robust_scale(chain: &Chain, cal: &Calibration, poses: &PoseSet, sigma_m: f64)
     let kin = chain.kinematics(cal.params.as_slice());
     let mut u: Vec<f64> = (0..poses.len())
         .map(|i| {
-            (kin.tool_position(poses.joints(i)) - poses.measured()[i]).norm()
+            (kin.target_position(poses.joints(i), poses.target_of(i)) - poses.measured()[i]).norm()
                 / poses.sigma_of(i, sigma_m)
         })
         .collect();

@@ -217,8 +217,22 @@ pub fn parse_pairs(option: &'static str, s: &str) -> Result<Vec<(String, String)
 }
 
 /// The measured columns `--columns` may rename.
-pub const MAPPABLE_COLUMNS: [&str; 9] = [
-    "x", "y", "z", "sigma", "x_true", "y_true", "z_true", "joint", "target",
+pub const MAPPABLE_COLUMNS: [&str; 15] = [
+    "x",
+    "y",
+    "z",
+    "sigma",
+    "x_true",
+    "y_true",
+    "z_true",
+    "joint",
+    "target",
+    "pose",
+    "qx",
+    "qy",
+    "qz",
+    "qw",
+    "sigma_rot",
 ];
 
 /// How to read a poses or sweeps file whose columns, joint names or units differ from

@@ -5,7 +5,9 @@
 //! * **poses** ([`PoseSet`]): one row per pose; the chain's joint names as columns
 //!   (radians, or metres for prismatic joints), `x,y,z` (metres, the measured tool point
 //!   in the measurement frame), optional `sigma` (metres, per row) and optional
-//!   `x_true,y_true,z_true` (the noise-free position, written by the simulator).
+//!   `x_true,y_true,z_true` (the noise-free position, written by the simulator);
+//!   optional `target` (with an optional `pose`: several targets per pose) and
+//!   `qx,qy,qz,qw,sigma_rot` (the measured tip orientation), see [`extra`].
 //! * **sweeps** ([`SweepSet`]): the screw-axis measurement; a `joint` column naming the
 //!   joint that moves, the joint columns (the full recorded joint vector), `x,y,z`, and an
 //!   optional `target` column naming the reflector when several are measured at once.
@@ -21,12 +23,14 @@
 //! Poses are read into flat arrays (`f64` joint values and coordinates, no per-row
 //! allocation): reading a file takes the file's bytes once plus the arrays.
 
+pub mod extra;
 mod limits;
 pub mod mapping;
 mod poses;
 mod sweeps;
 mod table;
 
+pub use extra::PoseExtra;
 pub use limits::{
     check_joint_values, JointRangeReport, LimitExcess, DEGREES_LIMIT_RAD, LIMIT_TOLERANCE_RAD,
 };

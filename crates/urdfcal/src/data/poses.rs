@@ -26,6 +26,8 @@ pub struct PoseSet {
     pub(crate) lines: Vec<usize>,
     /// Header columns that were not used.
     pub(crate) ignored_columns: Vec<String>,
+    /// Targets and orientations per row, when the file has them ([`super::extra`]).
+    pub(crate) extra: super::extra::PoseExtra,
 }
 
 const POSITION: [&str; 3] = ["x", "y", "z"];
@@ -145,6 +147,7 @@ impl PoseSet {
             truth: None,
             lines: (0..n).collect(),
             ignored_columns: vec![],
+            extra: Default::default(),
         }
     }
 
@@ -169,6 +172,7 @@ impl PoseSet {
                 .map(|t| idx.iter().map(|&i| t[i]).collect()),
             lines: idx.iter().map(|&i| self.lines[i]).collect(),
             ignored_columns: vec![],
+            extra: self.extra.subset(idx),
         }
     }
 
@@ -253,6 +257,7 @@ impl PoseSet {
         let mut pos_cols = None;
         let mut sigma_col = None;
         let mut truth_cols = None;
+        let mut extra_cols = None;
         if with_positions {
             let cols: Vec<usize> = POSITION
                 .iter()
@@ -276,6 +281,9 @@ impl PoseSet {
                 used.extend(&tc);
                 truth_cols = Some(tc);
             }
+            let ec = super::extra::ExtraColumns::find(&t, |c| optional_column(&t, opts, c))?;
+            used.extend(ec.used());
+            extra_cols = Some(ec);
         }
         let ignored_columns = t
             .header
@@ -296,6 +304,7 @@ impl PoseSet {
             truth: truth_cols.as_ref().map(|_| Vec::with_capacity(n)),
             lines: Vec::with_capacity(n),
             ignored_columns,
+            extra: Default::default(),
         };
         let header = &t.header;
         let number = |line: usize, rec: &csv::ByteRecord, col: usize| {
@@ -351,9 +360,15 @@ impl PoseSet {
             if let (Some(cols), Some(tr)) = (&truth_cols, set.truth.as_mut()) {
                 tr.push(vec3(line, rec, cols)?);
             }
+            if let Some(ec) = extra_cols.as_mut() {
+                ec.read_row(&t, line, rec, &mut set.extra)?;
+            }
             set.lines.push(line);
             Ok(())
         })?;
+        if let Some(ec) = &extra_cols {
+            ec.finish(&mut set)?;
+        }
         if set.lines.is_empty() {
             return Err(DataError::Invalid {
                 file: file.into(),
@@ -515,7 +530,8 @@ pub(super) fn optional_column(
     }
 }
 
-/// Writes a poses file (`joint columns, x, y, z [, sigma] [, x_true, y_true, z_true]`),
+/// Writes a poses file (`joint columns, x, y, z [, sigma] [, x_true, y_true, z_true]
+/// [, target, pose] [, qx, qy, qz, qw, sigma_rot]`),
 /// numbers with 17 significant digits so that a round trip is exact.
 pub fn write_poses<W: Write>(w: W, set: &PoseSet) -> std::io::Result<()> {
     let mut out = csv::Writer::from_writer(w);
@@ -526,6 +542,15 @@ pub fn write_poses<W: Write>(w: W, set: &PoseSet) -> std::io::Result<()> {
     }
     if set.truth.is_some() {
         header.extend(TRUTH.iter().map(|s| s.to_string()));
+    }
+    let targets = !set.extra.target.is_empty();
+    let orient = !set.extra.orientation.is_empty();
+    if targets {
+        header.extend(["target".to_string(), "pose".to_string()]);
+    }
+    if orient {
+        header.extend(super::extra::QUATERNION.iter().map(|s| s.to_string()));
+        header.push("sigma_rot".into());
     }
     out.write_record(&header)?;
     let mut rec: Vec<String> = Vec::with_capacity(header.len());
@@ -538,6 +563,15 @@ pub fn write_poses<W: Write>(w: W, set: &PoseSet) -> std::io::Result<()> {
         }
         if let Some(t) = &set.truth {
             rec.extend(t[i].iter().map(|v| format!("{v:?}")));
+        }
+        if targets {
+            rec.push(set.extra.target_names[set.extra.target[i]].clone());
+            rec.push(set.pose_of(i).to_string());
+        }
+        if orient {
+            let q = set.extra.orientation[i];
+            rec.extend([q.i, q.j, q.k, q.w].iter().map(|v| format!("{v:?}")));
+            rec.push(format!("{:?}", set.extra.sigma_rot[i]));
         }
         out.write_record(&rec)?;
     }
@@ -604,6 +638,7 @@ mod tests {
             truth: Some(vec![Vector3::new(0.1, 0.2, 0.3); 2]),
             lines: vec![2, 3],
             ignored_columns: vec![],
+            extra: Default::default(),
         };
         let mut buf = Vec::new();
         write_poses(&mut buf, &p).unwrap();

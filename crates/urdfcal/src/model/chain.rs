@@ -44,6 +44,9 @@ pub struct Chain {
     pub(crate) last_from_tip: Isometry3<f64>,
     /// URDF joint names of fixed joints on the path (kept constant, never edited).
     pub(crate) fixed_joints: Vec<String>,
+    /// Names of the targets (reflectors), each with its own tool point; empty for the
+    /// single tool point ([`super::targets`]).
+    pub(crate) targets: Vec<String>,
 }
 
 /// How a movable joint moves its child.
@@ -204,6 +207,7 @@ impl Chain {
             links,
             last_from_tip: acc,
             fixed_joints,
+            targets: Vec::new(),
         })
     }
 
@@ -276,6 +280,7 @@ impl Chain {
     pub fn layout(&self) -> Layout {
         Layout {
             n_joints: self.joints.len(),
+            extra_tools: self.targets.len().saturating_sub(1),
         }
     }
 

@@ -113,6 +113,8 @@ impl Kinematics {
         assert_eq!(q.len(), n, "joint vector length");
         assert_eq!(d.len(), ROWS * self.n_params);
         let zero = Vector3::<f64>::zeros();
+        // Slots of further targets' tool points (super::targets): not this point's.
+        d[ROWS * (7 * n + 9)..].fill(0.0);
         // Sweep 1: base to tip.
         let mut r = Matrix3::<f64>::identity();
         let mut p = Vector3::<f64>::zeros();

@@ -98,6 +98,9 @@ pub struct Kinematics {
     pub(super) tip_trans: Vector3<f64>,
     /// The tool point in the last turned frame `G_{n-1}`.
     pub(super) tool_in_last: Vector3<f64>,
+    /// Every target's tool point in `G_{n-1}` (target 0 is `tool_in_last`); empty
+    /// without targets ([`super::targets`]).
+    pub(super) targets_in_last: Vec<Vector3<f64>>,
     pub(super) base_trans: Vector3<f64>,
     /// `Jl(br)`: world rotation per unit change of the base rotation vector.
     pub(super) base_jl: Matrix3<f64>,
@@ -193,6 +196,10 @@ impl Kinematics {
             tip_quat: quaternion_of(&tip_rot),
             tip_trans,
             tool_in_last: tip_trans + tip_rot * tool,
+            targets_in_last: (0..=layout.extra_tools)
+                .filter(|_| layout.extra_tools > 0)
+                .map(|k| tip_trans + tip_rot * v3(layout.extra_tool(k)))
+                .collect(),
             base_trans: b,
             base_jl: so3::left_jacobian(&br),
             links,
@@ -278,8 +285,14 @@ impl Kinematics {
     /// Tool point in the world frame.
     #[inline]
     pub fn tool_position(&self, q: &[f64]) -> Vector3<f64> {
+        self.point_position(q, self.tool_in_last)
+    }
+
+    /// The point `v` of the last turned frame `G_{n-1}`, in the world frame.
+    #[inline]
+    pub(super) fn point_position(&self, q: &[f64], v: Vector3<f64>) -> Vector3<f64> {
         assert_eq!(q.len(), self.fk.len(), "joint vector length");
-        let mut v = self.tool_in_last;
+        let mut v = v;
         for (j, &qj) in self.fk.iter().zip(q).rev() {
             let theta = qj + j.offset;
             let w = if j.prismatic {

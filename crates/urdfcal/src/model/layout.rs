@@ -16,9 +16,14 @@
 //! the base frame `world_from_base = Trans(b) · Exp(br)`, and the tool point is fixed in
 //! the tip link frame.
 //!
+//! **Several targets** (a poses file with a `target` column, see
+//! [`crate::model::targets`]): the first target's tool point is the tool slots above,
+//! and each further target `k ≥ 1` has three more slots at the end,
+//! `7n+9+3(k−1)..7n+9+3k` ([`Layout::extra_tool`]); `extra_tools` counts them.
+//!
 //! ```
 //! use urdfcal::model::Layout;
-//! let layout = Layout { n_joints: 7 };
+//! let layout = Layout { n_joints: 7, extra_tools: 0 };
 //! assert_eq!(layout.len(), 58);
 //! assert_eq!(layout.dphi(1), 10);
 //! assert_eq!(layout.tool(), 55);
@@ -29,15 +34,17 @@
 pub struct Layout {
     /// Number of movable joints of the chain.
     pub n_joints: usize,
+    /// Tool points beyond the first (targets `1..`; 0 without a target column).
+    pub extra_tools: usize,
 }
 
 /// Slots per movable joint: origin translation (3), orientation error (3), offset (1).
 pub const SLOTS_PER_JOINT: usize = 7;
 
 impl Layout {
-    /// Number of slots: `7 n + 9`.
+    /// Number of slots: `7 n + 9` (plus 3 per extra tool point).
     pub fn len(&self) -> usize {
-        SLOTS_PER_JOINT * self.n_joints + 9
+        SLOTS_PER_JOINT * self.n_joints + 9 + 3 * self.extra_tools
     }
 
     /// Never true (the base and tool slots are always there); for clippy's sake.
@@ -73,5 +80,23 @@ impl Layout {
     /// First of the three tool-point slots.
     pub fn tool(&self) -> usize {
         SLOTS_PER_JOINT * self.n_joints + 6
+    }
+
+    /// First of the three slots of target `k`'s tool point: [`Layout::tool`] for
+    /// `k = 0`, else `7n + 9 + 3(k − 1)`.
+    ///
+    /// # Panics
+    /// If `k > extra_tools`.
+    pub fn extra_tool(&self, k: usize) -> usize {
+        assert!(
+            k <= self.extra_tools,
+            "target {k} of {}",
+            self.extra_tools + 1
+        );
+        if k == 0 {
+            self.tool()
+        } else {
+            SLOTS_PER_JOINT * self.n_joints + 9 + 3 * (k - 1)
+        }
     }
 }

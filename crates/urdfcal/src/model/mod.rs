@@ -45,6 +45,7 @@ pub mod layout;
 pub mod param_vector;
 pub mod patch;
 pub mod so3;
+pub mod targets;
 pub(crate) mod trig;
 
 pub use axis_jacobian::AxisGeometry;

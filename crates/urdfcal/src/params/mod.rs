@@ -3,7 +3,8 @@
 //!
 //! Names are `<joint>.origin.{x,y,z}` (origin translation, m), `<joint>.dphi.{x,y,z}`
 //! (orientation error, rad), `<joint>.offset` (joint offset, rad or m), `base.{x,y,z}`
-//! (m), `base.{rx,ry,rz}` (base rotation vector, rad) and `tool.{x,y,z}` (m). Parameters
+//! (m), `base.{rx,ry,rz}` (base rotation vector, rad) and `tool.{x,y,z}` (m; with
+//! several targets, `tool.<target>.{x,y,z}` per target, [`crate::model::targets`]). Parameters
 //! fall into the [`Group`]s `positions`, `orientations`, `offsets`, `base`, `tool`.
 //!
 //! ```
@@ -139,6 +140,14 @@ pub enum ParamKind {
         /// Component: 0, 1, 2 for x, y, z.
         axis: usize,
     },
+    /// Component of the tool point of target `target ≥ 1` (tip link frame, m) when the
+    /// chain has several targets ([`crate::model::targets`]); target 0 is [`ParamKind::Tool`].
+    TargetTool {
+        /// Index of the target in [`Chain::targets`] (at least 1).
+        target: usize,
+        /// Component: 0, 1, 2 for x, y, z.
+        axis: usize,
+    },
 }
 
 impl ParamKind {
@@ -159,7 +168,7 @@ impl ParamKind {
             ParamKind::Dphi { .. } => Group::Orientations,
             ParamKind::Offset { .. } => Group::Offsets,
             ParamKind::BaseXyz { .. } | ParamKind::BaseRot { .. } => Group::Base,
-            ParamKind::Tool { .. } => Group::Tool,
+            ParamKind::Tool { .. } | ParamKind::TargetTool { .. } => Group::Tool,
         }
     }
 }
@@ -261,8 +270,23 @@ impl Registry {
                 Unit::Radian,
             );
         }
+        // Without targets `tool.x`; with them `tool.<target>.x`, target 0 in the tool
+        // slots and the others after them (model::targets).
+        let tool_name = |k: usize, a: &str| match chain.targets().get(k) {
+            Some(t) => format!("tool.{t}.{a}"),
+            None => format!("tool.{a}"),
+        };
         for (axis, a) in XYZ.iter().enumerate() {
-            push(ParamKind::Tool { axis }, format!("tool.{a}"), Unit::Metre);
+            push(ParamKind::Tool { axis }, tool_name(0, a), Unit::Metre);
+        }
+        for target in 1..=layout.extra_tools {
+            for (axis, a) in XYZ.iter().enumerate() {
+                push(
+                    ParamKind::TargetTool { target, axis },
+                    tool_name(target, a),
+                    Unit::Metre,
+                );
+            }
         }
         debug_assert_eq!(params.len(), layout.len());
         Registry { layout, params }
@@ -303,6 +327,7 @@ impl Registry {
             ParamKind::BaseXyz { axis } => l.base_xyz() + axis,
             ParamKind::BaseRot { axis } => l.base_rot() + axis,
             ParamKind::Tool { axis } => l.tool() + axis,
+            ParamKind::TargetTool { target, axis } => l.extra_tool(target) + axis,
         }
     }
 

@@ -26,6 +26,7 @@
 
 pub mod axis_prior;
 pub mod linear;
+pub mod orientation;
 pub mod param_prior;
 mod points;
 mod steps;

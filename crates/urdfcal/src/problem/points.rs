@@ -4,15 +4,21 @@
 //! [`Kinematics::position_jacobian`]`/ σ_i` (kept columns). The position always comes
 //! from [`Kinematics::tool_position`], so residuals are bit-for-bit the same with and
 //! without the Jacobian (the solver compares costs from both kinds of pass).
+//!
+//! With a `target` column, row `i`'s point is target `k_i`'s
+//! ([`Kinematics::target_position`], its own tool slots). With measured orientations
+//! the block has 6 rows: the position's 3 and the orientation residual of
+//! [`super::orientation`] over `sigma_rot`.
 
 use super::{BlockJacobian, Measurements, ModelAt};
 use crate::data::PoseSet;
 use crate::model::{Chain, Kinematics};
-use nalgebra::{DMatrixViewMut, DVectorViewMut, Matrix3xX};
+use nalgebra::{DMatrixViewMut, DVectorViewMut, Matrix3xX, Matrix6xX};
 use std::cell::RefCell;
 
 thread_local! {
     static JAC: RefCell<Matrix3xX<f64>> = RefCell::new(Matrix3xX::zeros(0));
+    static JAC6: RefCell<Matrix6xX<f64>> = RefCell::new(Matrix6xX::zeros(0));
 }
 
 /// The measured tool points of a pose set, each with its σ (metres, per axis).
@@ -61,10 +67,11 @@ impl<'a> PointMeasurements<'a> {
         jac: Option<(&[usize], DMatrixViewMut<'_, f64>)>,
     ) -> [f64; 3] {
         let q = self.poses.joints(i);
+        let target = self.poses.target_of(i);
         if let Some((kept, mut j)) = jac {
             JAC.with(|s| {
                 let s = &mut *s.borrow_mut();
-                kin.position_jacobian(q, s);
+                kin.target_jacobian(q, target, s);
                 for (c, &idx) in kept.iter().enumerate() {
                     for k in 0..3 {
                         j[(k, c)] = s[(k, idx)] * scale;
@@ -72,7 +79,53 @@ impl<'a> PointMeasurements<'a> {
                 }
             });
         }
-        kin.tool_position(q).into()
+        kin.target_position(q, target).into()
+    }
+
+    /// Rows per block: 3, or 6 with measured orientations.
+    pub fn rows(&self) -> usize {
+        if self.poses.orientations().is_some() {
+            6
+        } else {
+            3
+        }
+    }
+
+    /// The 6-D residual of pose `i` (unwhitened: position minus measured, then the
+    /// orientation residual `Log(R_mᵀ R_p)`), and its Jacobian (kept columns, position
+    /// rows times `scale`, orientation rows times `scale_rot`) into `jac`.
+    pub fn pose_residual(
+        &self,
+        kin: &Kinematics,
+        i: usize,
+        scale: f64,
+        scale_rot: f64,
+        jac: Option<(&[usize], DMatrixViewMut<'_, f64>)>,
+    ) -> [f64; 6] {
+        let q = self.poses.joints(i);
+        let target = self.poses.target_of(i);
+        let meas = self.poses.extra.orientation[i]
+            .to_rotation_matrix()
+            .into_inner();
+        let (p, e) = JAC6.with(|s| {
+            let s = &mut *s.borrow_mut();
+            let (p, r) = kin.target_pose_jacobian(q, target, s);
+            let (e, a) = super::orientation::rotation_residual(&meas, &r);
+            if let Some((kept, mut j)) = jac {
+                for (c, &idx) in kept.iter().enumerate() {
+                    let dth = nalgebra::Vector3::new(s[(3, idx)], s[(4, idx)], s[(5, idx)]);
+                    let de = a * dth;
+                    for k in 0..3 {
+                        j[(k, c)] = s[(k, idx)] * scale;
+                        j[(k + 3, c)] = de[k] * scale_rot;
+                    }
+                }
+            }
+            (p, e)
+        });
+        // `p` is Kinematics::target_position's, as in the 3-row blocks.
+        let z = &self.poses.measured[i];
+        [p.x - z.x, p.y - z.y, p.z - z.z, e.x, e.y, e.z]
     }
 }
 
@@ -86,7 +139,7 @@ impl Measurements for PointMeasurements<'_> {
     }
 
     fn block_rows(&self, _block: usize) -> usize {
-        3
+        self.rows()
     }
 
     fn check(&self, chain: &Chain) -> Result<(), String> {
@@ -102,6 +155,14 @@ impl Measurements for PointMeasurements<'_> {
                 p.file
             ));
         }
+        if p.targets() != chain.targets() {
+            return Err(format!(
+                "{}: the poses' targets ({}) are not the chain's ({})",
+                p.file,
+                p.targets().join(", "),
+                chain.targets().join(", ")
+            ));
+        }
         Ok(())
     }
 
@@ -113,6 +174,15 @@ impl Measurements for PointMeasurements<'_> {
         jac: Option<BlockJacobian<'_>>,
     ) {
         let w = 1.0 / self.sigma[block];
+        if let Some(s_rot) = self.poses.sigma_rot_of(block) {
+            let wr = 1.0 / s_rot;
+            let e = self.pose_residual(model.kin, block, w, wr, jac.map(|j| (j.kept, j.jac)));
+            for k in 0..3 {
+                r[k] = e[k] * w;
+                r[k + 3] = e[k + 3] * wr;
+            }
+            return;
+        }
         let p = self.position(model.kin, block, w, jac.map(|j| (j.kept, j.jac)));
         let z = &self.poses.measured[block];
         for k in 0..3 {

@@ -26,11 +26,15 @@ impl MeasurementModel for PoseSteps<'_, '_> {
     }
 
     fn rows(&self, _step: usize) -> usize {
-        3
+        self.points.rows()
     }
 
+    /// The measured point; with orientations, rows 3..6 are 0 and the prediction is
+    /// the orientation residual `Log(R_mᵀ R_p)` ([`super::orientation`]).
     fn measured(&self, step: usize, mut z: DVectorViewMut<'_, f64>) {
-        z.copy_from(&self.points.poses().measured[step]);
+        z.fill(0.0);
+        z.rows_mut(0, 3)
+            .copy_from(&self.points.poses().measured[step]);
     }
 
     fn predict(
@@ -41,6 +45,18 @@ impl MeasurementModel for PoseSteps<'_, '_> {
         jac: DMatrixViewMut<'_, f64>,
     ) {
         let kept = self.problem.kept();
+        if self.points.rows() == 6 {
+            let e = self.problem.with_kin(x.as_slice(), |kin, _| {
+                self.points
+                    .pose_residual(kin, step, 1.0, 1.0, Some((kept, jac)))
+            });
+            let z = &self.points.poses().measured[step];
+            for k in 0..3 {
+                h[k] = e[k] + z[k];
+                h[k + 3] = e[k + 3];
+            }
+            return;
+        }
         let p = self.problem.with_kin(x.as_slice(), |kin, _| {
             self.points.position(kin, step, 1.0, Some((kept, jac)))
         });
@@ -52,6 +68,9 @@ impl MeasurementModel for PoseSteps<'_, '_> {
     fn row_sigma(&self, step: usize, sigma: &mut [f64]) -> bool {
         if self.row_sigma {
             sigma.fill(self.points.sigma()[step]);
+            if let Some(s) = self.points.poses().sigma_rot_of(step) {
+                sigma[3..].fill(s);
+            }
         }
         self.row_sigma
     }

@@ -29,7 +29,13 @@ impl PoseErrors {
     /// Errors of the model `kin` on `poses`.
     pub fn of(kin: &Kinematics, poses: &PoseSet) -> PoseErrors {
         let mut model = vec![Vector3::zeros(); poses.len()];
-        kin.tool_positions(&poses.q, &mut model);
+        if poses.targets().is_empty() {
+            kin.tool_positions(&poses.q, &mut model);
+        } else {
+            for (i, m) in model.iter_mut().enumerate() {
+                *m = kin.target_position(poses.joints(i), poses.target_of(i));
+            }
+        }
         let measured = model
             .iter()
             .zip(&poses.measured)

@@ -79,10 +79,20 @@ impl Information {
         let points = PointMeasurements::new(poses, poses.sigmas(sigma_m));
         let n = kept.len();
         let mut matrix = DMatrix::<f64>::zeros(n, n);
-        let mut js = DMatrix::<f64>::zeros(3, n);
+        let rows = points.rows();
+        let mut js = DMatrix::<f64>::zeros(rows, n);
         for i in 0..poses.len() {
             let w = 1.0 / points.sigma()[i];
-            points.position(&kin, i, w, Some((kept, js.view_mut((0, 0), (3, n)))));
+            let view = js.view_mut((0, 0), (rows, n));
+            match poses.sigma_rot_of(i) {
+                // Measured orientations: the 6-D rows (problem::orientation).
+                Some(s_rot) => {
+                    points.pose_residual(&kin, i, w, 1.0 / s_rot, Some((kept, view)));
+                }
+                None => {
+                    points.position(&kin, i, w, Some((kept, view)));
+                }
+            }
             matrix.gemm_tr(1.0, &js, &js, 1.0);
         }
         Information { matrix }
@@ -190,7 +200,7 @@ impl Covariance {
         let mut js = Matrix3xX::<f64>::zeros(n);
         let (mut t, mut m) = (0.0, 0.0);
         for i in 0..validate.len() {
-            kin.position_jacobian(validate.joints(i), &mut jac);
+            kin.target_jacobian(validate.joints(i), validate.target_of(i), &mut jac);
             for (c, &s) in kept.iter().enumerate() {
                 js.set_column(c, &jac.column(s));
             }

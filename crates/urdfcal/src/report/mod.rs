@@ -20,7 +20,11 @@
 mod errors;
 mod information;
 mod stats;
+mod targets;
 
 pub use errors::{ErrorSummary, PoseErrors};
 pub use information::{estimation_bound, Bound, Covariance, Information, BOUND_RANK_TOL};
 pub use stats::{expected_norm, noise_floor_mean, ErrorStats};
+pub use targets::{
+    orientation_chi2, orientation_errors, orientation_stats, per_target, TargetSummary,
+};

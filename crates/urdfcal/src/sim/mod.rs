@@ -18,6 +18,7 @@
 
 pub mod paper;
 mod sample;
+pub mod targets;
 
 pub use sample::{joint_ranges, sample_poses, sample_poses_within, sample_sweeps, uniform_joints};
 

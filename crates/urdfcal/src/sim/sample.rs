@@ -91,6 +91,7 @@ pub fn sample_poses_within(
         truth: Some(Vec::with_capacity(n)),
         lines: (2..n + 2).collect(),
         ignored_columns: vec![],
+        extra: Default::default(),
     };
     let mut q = Vec::with_capacity(dof);
     for _ in 0..n {

@@ -433,6 +433,7 @@ pub fn naive_link_frames(
     let movable = movable_names(urdf, base, tip);
     let layout = Layout {
         n_joints: movable.len(),
+        extra_tools: 0,
     };
     assert_eq!(params.len(), layout.len());
     let mut frame = Isometry3::from_parts(
