@@ -179,15 +179,28 @@ pub struct RobotArgs {
 #[derive(clap::Args, Debug, Clone)]
 pub struct ToolArgs {
     /// Tool point in the tip link frame, metres, e.g. `0.003,0.004,0.162` or
-    /// `-0.01,0,0.1`. Default: 0,0,0.
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_tool, allow_hyphen_values = true)]
-    pub tool: Option<[f64; 3]>,
+    /// `-0.01,0,0.1`. Default: 0,0,0. With several targets per pose (a `target`
+    /// column), one per target: `--tool A=0.02,0,0.1 --tool B=-0.03,0.04,0.08` (a
+    /// target without one starts from the unnamed `--tool`, else 0,0,0).
+    #[arg(long, value_name = "[NAME=]X,Y,Z", value_parser = crate::targets::parse_tool_spec, allow_hyphen_values = true, action = clap::ArgAction::Append)]
+    pub tool: Vec<crate::targets::ToolSpec>,
 }
 
 impl ToolArgs {
+    /// The unnamed tool point, else 0,0,0 (see [`ToolArgs::single`] for commands
+    /// without targets).
     pub fn point(&self) -> nalgebra::Vector3<f64> {
-        let t = self.tool.unwrap_or([0.0; 3]);
+        let t = self
+            .tool
+            .iter()
+            .find(|t| t.name.is_none())
+            .map_or([0.0; 3], |t| t.point);
         nalgebra::Vector3::new(t[0], t[1], t[2])
+    }
+
+    /// Whether `--tool` was given.
+    pub fn is_given(&self) -> bool {
+        !self.tool.is_empty()
     }
 }
 

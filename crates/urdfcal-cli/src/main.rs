@@ -11,6 +11,7 @@ mod input;
 mod json;
 mod progress;
 mod table;
+mod targets;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 

@@ -11,6 +11,10 @@
 //!
 //! An option counts as given when its value differs from the default (clap does not
 //! say whether a default was typed out).
+//!
+//! Poses with several targets per pose (a `target` column) or measured orientations
+//! (`qx,qy,qz,qw`) need lm or ekf: the linear methods (kf, lsq, axis+kf) fit one point
+//! per pose ([`check_measurements`]).
 
 use super::calibrate::EstimateArgs;
 use crate::common::{CliError, CliResult};
@@ -71,4 +75,27 @@ impl EstimateArgs {
         }
         Ok(())
     }
+}
+
+/// Refuses poses with targets or orientations for a method that fits one point per
+/// pose (kf, lsq, axis+kf), naming lm.
+pub fn check_measurements(method: Method, poses: &urdfcal::data::PoseSet) -> CliResult {
+    let what = if !poses.targets().is_empty() {
+        "several targets per pose (a target column)"
+    } else if poses.orientations().is_some() {
+        "measured orientations (qx,qy,qz,qw)"
+    } else {
+        return Ok(());
+    };
+    if matches!(method, Method::Lm | Method::Ekf) || !method.needs_poses() {
+        return Ok(());
+    }
+    Err(CliError::with_hint(
+        format!(
+            "{}: --method {} fits one point per pose with the linear position model; the file has {what}",
+            poses.file(),
+            method.as_str()
+        ),
+        "use --method lm (or ekf)",
+    ))
 }

@@ -254,12 +254,20 @@ pub fn run(a: Args) -> CliResult {
         .as_ref()
         .map(|p| read_sweeps(p, "--sweeps", Some(chain), &read))
         .transpose()?;
-    let validate = a
+    let mut validate = a
         .validate
         .as_ref()
         .map(|p| read_poses(p, "--validate", chain, &read))
         .transpose()?;
-    let nominal = chain.nominal_params(a.tool.point());
+    if let Some(p) = &poses {
+        super::applies::check_measurements(method, p)?;
+    }
+    // Several targets per pose: one tool point each (crate::targets).
+    let mut others: Vec<(&str, &mut urdfcal::data::PoseSet)> =
+        validate.iter_mut().map(|v| ("--validate", v)).collect();
+    let (targeted, nominal) =
+        crate::targets::targeted(chain, &a.tool, poses.as_ref(), &mut others)?;
+    let chain = &targeted;
     let frame = poses
         .as_ref()
         .and_then(|p| check_frame(chain, &nominal, p, opts.sigma_m));
@@ -619,6 +627,18 @@ pub fn print_summary(chain: &Chain, cal: &Calibration, rep: &CalibrationReport) 
             Some(ba.after.vs_measured),
         );
         row("truth", ba.before.vs_truth, ba.after.vs_truth);
+        for pt in &ba.per_target {
+            row(
+                &format!("target {} ({} rows), measured", pt.target, pt.rows),
+                Some(pt.before.vs_measured),
+                Some(pt.after.vs_measured),
+            );
+            row(
+                &format!("target {}, truth", pt.target),
+                pt.before.vs_truth,
+                pt.after.vs_truth,
+            );
+        }
     }
     if let (Some(post), Some(scale)) = (rep.sigma_posterior_m, rep.residual_scale) {
         let stated = post / scale;
@@ -637,6 +657,18 @@ pub fn print_summary(chain: &Chain, cal: &Calibration, rep: &CalibrationReport) 
     if rep.identify.is_some() || rep.validate.is_some() {
         println!("\nposition error [mm]:");
         print!("{}", t.render());
+        for ba in [&rep.identify, &rep.validate].into_iter().flatten() {
+            if let Some(o) = &ba.orientation {
+                println!(
+                    "orientation error on {}: mean {:.3} -> {:.3} mrad, max {:.3} -> {:.3} mrad",
+                    ba.file,
+                    o.before.mean_rad * 1e3,
+                    o.after.mean_rad * 1e3,
+                    o.before.max_rad * 1e3,
+                    o.after.max_rad * 1e3
+                );
+            }
+        }
         print!(
             "noise floor (perfect model vs measurements): {:.3} mm",
             rep.noise_floor_mean_m * 1e3

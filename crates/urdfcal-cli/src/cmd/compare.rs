@@ -51,14 +51,22 @@ pub fn run(a: Args) -> CliResult {
     let chain = &r.chain;
     let read = a.input.options(Some(chain))?;
     let poses = read_poses(&a.poses, "--poses", chain, &read)?;
-    let validate = read_poses(&a.validate, "--validate", chain, &read)?;
+    let mut validate = read_poses(&a.validate, "--validate", chain, &read)?;
+    // Several targets per pose: one tool point each (crate::targets); the methods
+    // that fit one point per pose report that they cannot.
+    let (targeted, nominal) = crate::targets::targeted(
+        chain,
+        &a.tool,
+        Some(&poses),
+        &mut [("--validate", &mut validate)],
+    )?;
+    let chain = &targeted;
     let sweeps = a
         .sweeps
         .as_ref()
         .map(|p| read_sweeps(p, "--sweeps", Some(chain), &read))
         .transpose()?;
     let sigma = urdfcal::data::sigma_floored(crate::checks::sigma_mm("--sigma-mm", a.sigma_mm)?);
-    let nominal = chain.nominal_params(a.tool.point());
     let mut methods = all_methods(sigma);
     for m in &mut methods {
         a.axis.apply(&mut m.opts.axis)?;

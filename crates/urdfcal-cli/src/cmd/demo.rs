@@ -59,7 +59,7 @@ pub fn run(a: Args) -> CliResult {
         base: None,
         tip: None,
     };
-    let s = sim_args.run(&no_robot, &ToolArgs { tool: None })?;
+    let s = sim_args.run(&no_robot, &ToolArgs { tool: vec![] })?;
     let sigma = a.noise_mm * 1e-3;
     let methods = all_methods(sigma);
     let trial = run_trial(&s, &methods, a.seed, sigma);

@@ -33,7 +33,7 @@ pub fn run(a: Args) -> CliResult {
     let set = read_joints(&a.joints, "--joints", &r.chain, &read)?;
     let kin = r
         .chain
-        .kinematics(r.chain.nominal_params(a.tool.point()).as_slice());
+        .kinematics(r.chain.nominal_params(a.tool.single()?).as_slice());
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(["x", "y", "z", "qx", "qy", "qz", "qw"])
         .map_err(anyhow::Error::from)?;

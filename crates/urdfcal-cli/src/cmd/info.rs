@@ -21,7 +21,7 @@ pub fn run(a: Args) -> CliResult {
     let r = a.robot.load()?;
     let chain = &r.chain;
     let reg = Registry::new(chain);
-    let nominal = chain.nominal_params(a.tool.point());
+    let nominal = chain.nominal_params(a.tool.single()?);
     let joints: Vec<_> = chain
         .joints()
         .iter()

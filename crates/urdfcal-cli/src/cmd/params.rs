@@ -22,7 +22,7 @@ pub fn run(a: Args) -> CliResult {
     let chain = &r.chain;
     let scheme = paper_scheme(chain);
     let reg = Registry::new(chain);
-    let nominal = chain.nominal_params(a.tool.point());
+    let nominal = chain.nominal_params(a.tool.single()?);
     let names = |idx: &[usize]| -> Vec<String> {
         idx.iter().map(|&i| reg.params[i].name.clone()).collect()
     };

@@ -93,7 +93,7 @@ pub fn run(a: Args) -> CliResult {
         .check()?;
     let r = a.robot.load()?;
     let chain = &r.chain;
-    let nominal = chain.nominal_params(a.tool.point());
+    let nominal = chain.nominal_params(a.tool.single()?);
     if !(a.limit_margin.is_finite() && a.limit_margin >= 0.0) {
         return Err(CliError::with_hint(
             format!(

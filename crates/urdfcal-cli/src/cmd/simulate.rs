@@ -90,7 +90,7 @@ impl SimArgs {
         let opts = self.options()?;
         let r = match self.scenario() {
             Scenario::PaperTable3 | Scenario::PaperTable1 => {
-                if robot.urdf.is_some() || robot.tip.is_some() || tool.tool.is_some() {
+                if robot.urdf.is_some() || robot.tip.is_some() || tool.is_given() {
                     return Err(CliError::with_hint(
                         "the paper scenarios use the embedded Baxter's left arm (base -> left_wrist, tool of Table 3)",
                         "use --scenario random to simulate another robot or chain",
@@ -111,7 +111,7 @@ impl SimArgs {
                     &urdf,
                     &base,
                     &tip,
-                    tool.point(),
+                    tool.single()?,
                     sigma_pos_m,
                     sigma_rot_rad,
                     self.seed,
@@ -133,10 +133,13 @@ pub struct Args {
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
+    #[command(flatten)]
+    multi: crate::targets::MultiArgs,
 }
 
 pub fn run(a: Args) -> CliResult {
     let s = a.sim.run(&a.robot, &a.tool)?;
+    let s = a.multi.apply(s, &a.sim)?;
     write_simulation(&a.out, &s, &a.sim)?;
     eprintln!(
         "wrote {}: nominal.urdf actual.urdf truth.json identify.csv ({} poses) validate.csv ({} poses) sweeps.csv ({} sweeps)",

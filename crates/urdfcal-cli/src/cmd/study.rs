@@ -39,7 +39,7 @@ pub fn run(a: Args) -> CliResult {
     let scenario = a.sim.scenario();
     let urdf = a.robot.load_urdf()?;
     let (base, tip) = a.robot.chain_ends(&urdf)?;
-    let tool = a.tool.point();
+    let tool = a.tool.single()?;
     let robot = |seed: u64| match scenario {
         Scenario::PaperTable3 => sim::paper_robot(&Urdf::baxter(), false),
         Scenario::PaperTable1 => sim::paper_robot(&Urdf::baxter(), true),

@@ -109,7 +109,7 @@ pub fn run(a: Args) -> CliResult {
         mass,
         point: point.map(Vector3::from),
     });
-    let params = r.chain.nominal_params(a.tool.point());
+    let params = r.chain.nominal_params(a.tool.single()?);
     let mut g = model
         .at(
             &r.chain,

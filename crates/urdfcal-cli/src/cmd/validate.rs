@@ -63,10 +63,19 @@ pub fn run(a: Args) -> CliResult {
         .output("--out", a.out.as_deref())
         .check()?;
     let r = a.robot.load()?;
-    let chain = &r.chain;
-    let mut params = chain.nominal_params(a.tool.point());
+    let read = a.input.options(Some(&r.chain))?;
+    let poses = read_poses(&a.poses, "--poses", &r.chain, &read)?;
+    // Several targets per pose: one tool point each (crate::targets).
+    let (targeted, mut params) = if a.report.is_some() {
+        let chain = r.chain.with_targets(poses.targets());
+        let p = chain.nominal_params_targets(&vec![Vector3::zeros(); poses.targets().len().max(1)]);
+        (chain, p)
+    } else {
+        crate::targets::targeted(&r.chain, &a.tool, Some(&poses), &mut [])?
+    };
+    let chain = &targeted;
     if let Some(rep) = &a.report {
-        if a.tool.tool.is_some() {
+        if a.tool.is_given() {
             return Err(CliError::input(
                 "give the tool point either with --tool or through --report, not both",
             ));
@@ -75,8 +84,6 @@ pub fn run(a: Args) -> CliResult {
         check_report(&report, rep, &r, a.force)?;
         params = report.frames_on(chain);
     }
-    let read = a.input.options(Some(chain))?;
-    let poses = read_poses(&a.poses, "--poses", chain, &read)?;
     let kin = chain.kinematics(params.as_slice());
     let errs = PoseErrors::of(&kin, &poses);
     let sum = errs.summary();
@@ -108,7 +115,17 @@ pub fn run(a: Args) -> CliResult {
         println!("{}", serde_json::to_string_pretty(&sum).expect("json"));
         return Ok(());
     }
-    println!("{} poses of {}", poses.len(), poses.file());
+    if poses.targets().is_empty() {
+        println!("{} poses of {}", poses.len(), poses.file());
+    } else {
+        println!(
+            "{} rows ({} poses, targets {}) of {}",
+            poses.len(),
+            poses.n_poses(),
+            poses.targets().join(", "),
+            poses.file()
+        );
+    }
     print!(
         "{}",
         stats_table(&[
@@ -116,6 +133,7 @@ pub fn run(a: Args) -> CliResult {
             ("vs truth", sum.vs_truth)
         ])
     );
+    crate::targets::print_per_target(&kin, &poses, &errs);
     Ok(())
 }
 

@@ -54,6 +54,13 @@ pub struct BeforeAfter {
     pub before: ErrorSummary,
     /// Position errors of the calibrated model.
     pub after: ErrorSummary,
+    /// The same per target, when the poses have a `target` column (several targets
+    /// per pose); `n_poses` above then counts rows.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub per_target: Vec<crate::report::TargetBeforeAfter>,
+    /// Orientation errors (radians), when the poses carry measured orientations.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientation: Option<crate::report::OrientationBeforeAfter>,
 }
 
 /// The tracker-to-base transform, when estimated: `world_from_base = Trans(xyz)·Exp(rotation_vector)`.
@@ -265,6 +272,8 @@ impl CalibrationReport {
             n_poses: p.len(),
             before: PoseErrors::of(&nominal_kin, p).summary(),
             after: PoseErrors::of(&kin, p).summary(),
+            per_target: crate::report::targets_before_after(&nominal_kin, &kin, p),
+            orientation: crate::report::orientation_before_after(&nominal_kin, &kin, p),
         };
         // Everything below is linear in σ, so the a-posteriori σ scales it.
         let scale = cal.sigma_scale();
@@ -406,6 +415,15 @@ impl CalibrationReport {
     /// estimated, its base frame: the model `validate --report` evaluates.
     pub fn frames_on(&self, chain: &Chain) -> Params {
         let mut p = chain.nominal_params(Vector3::from(self.tool));
+        // Several targets: each tool point by its name (`tool.<target>.x`).
+        let reg = crate::params::Registry::new(chain);
+        for (i, param) in reg.params.iter().enumerate() {
+            if param.group == Group::Tool {
+                if let Some(e) = self.parameters.iter().find(|e| e.name == param.name) {
+                    p[i] = e.estimate;
+                }
+            }
+        }
         if let Some(b) = &self.base_frame {
             p.set_base(&Vector3::from(b.xyz), &Vector3::from(b.rotation_vector));
         }

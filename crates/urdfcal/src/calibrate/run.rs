@@ -61,6 +61,13 @@ pub fn calibrate(
     }
     if method.needs_poses() {
         let p = need_poses()?;
+        if !p.targets().is_empty() || p.orientations().is_some() {
+            return Err(CalibError::Invalid(format!(
+                "{}: method '{}' fits one point per pose with the linear position model; several targets per pose or measured orientations need method lm (or ekf)",
+                p.file,
+                method.as_str()
+            )));
+        }
         if p.joint_names
             .iter()
             .map(String::as_str)

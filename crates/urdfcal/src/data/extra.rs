@@ -447,6 +447,44 @@ impl PoseSet {
     }
 }
 
+impl PoseSet {
+    /// Renumbers the targets to the order of `names` (a chain's targets, e.g. those of
+    /// the identification file), so that target `k` means `names[k]`; errors naming
+    /// the first target of this file that `names` lacks, or when this file has no
+    /// `target` column but `names` is not empty.
+    pub fn align_targets(&mut self, names: &[String]) -> Result<(), String> {
+        if self.extra.target_names.is_empty() {
+            if names.is_empty() {
+                return Ok(());
+            }
+            return Err(format!(
+                "{}: no target column, but the calibration has targets {}",
+                self.file,
+                names.join(", ")
+            ));
+        }
+        let map: Vec<usize> = self
+            .extra
+            .target_names
+            .iter()
+            .map(|t| {
+                names.iter().position(|n| n == t).ok_or_else(|| {
+                    format!(
+                        "{}: target '{t}' is not among the calibrated targets ({})",
+                        self.file,
+                        names.join(", ")
+                    )
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        for k in &mut self.extra.target {
+            *k = map[*k];
+        }
+        self.extra.target_names = names.to_vec();
+        Ok(())
+    }
+}
+
 impl PoseExtra {
     /// Targets and orientations from per-row vectors (each empty or one per row);
     /// `target_names[target[i]]` names row `i`'s target.

@@ -26,5 +26,7 @@ pub use errors::{ErrorSummary, PoseErrors};
 pub use information::{estimation_bound, Bound, Covariance, Information, BOUND_RANK_TOL};
 pub use stats::{expected_norm, noise_floor_mean, ErrorStats};
 pub use targets::{
-    orientation_chi2, orientation_errors, orientation_stats, per_target, TargetSummary,
+    orientation_before_after, orientation_chi2, orientation_errors, orientation_stats, per_target,
+    targets_before_after, OrientationBeforeAfter, OrientationStats, TargetBeforeAfter,
+    TargetSummary,
 };

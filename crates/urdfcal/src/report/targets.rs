@@ -10,10 +10,10 @@ use super::{ErrorStats, ErrorSummary, PoseErrors};
 use crate::data::PoseSet;
 use crate::model::Kinematics;
 use crate::problem::orientation::rotation_residual;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The statistics of one target's rows.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TargetSummary {
     /// The target's name.
     pub target: String,
@@ -84,4 +84,82 @@ pub fn orientation_chi2(kin: &Kinematics, poses: &PoseSet, i: usize) -> f64 {
         }
         _ => 0.0,
     }
+}
+
+/// One target's errors before and after a calibration (a report's
+/// `identify.per_target` / `validate.per_target`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TargetBeforeAfter {
+    /// The target's name.
+    pub target: String,
+    /// Rows of the target.
+    pub rows: usize,
+    /// Errors of the nominal model.
+    pub before: ErrorSummary,
+    /// Errors of the calibrated model.
+    pub after: ErrorSummary,
+}
+
+/// Orientation errors `|Log(R_mᵀ R_p)|` over the rows (radians).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OrientationStats {
+    /// Rows.
+    pub n: usize,
+    /// Mean angle (rad).
+    pub mean_rad: f64,
+    /// Largest angle (rad).
+    pub max_rad: f64,
+    /// Root mean square angle (rad).
+    pub rms_rad: f64,
+}
+
+/// Orientation errors before and after a calibration.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OrientationBeforeAfter {
+    /// Of the nominal model.
+    pub before: OrientationStats,
+    /// Of the calibrated model.
+    pub after: OrientationStats,
+}
+
+fn orientation_summary(kin: &Kinematics, poses: &PoseSet) -> Option<OrientationStats> {
+    let s = orientation_stats(kin, poses)?;
+    Some(OrientationStats {
+        n: s.n,
+        mean_rad: s.mean_m,
+        max_rad: s.max_m,
+        rms_rad: s.rms_m,
+    })
+}
+
+/// Per-target errors of `poses` under the models `before` and `after` (empty without
+/// targets).
+pub fn targets_before_after(
+    before: &Kinematics,
+    after: &Kinematics,
+    poses: &PoseSet,
+) -> Vec<TargetBeforeAfter> {
+    let b = per_target(poses, &PoseErrors::of(before, poses));
+    let a = per_target(poses, &PoseErrors::of(after, poses));
+    b.into_iter()
+        .zip(a)
+        .map(|(b, a)| TargetBeforeAfter {
+            target: b.target,
+            rows: b.rows,
+            before: b.summary,
+            after: a.summary,
+        })
+        .collect()
+}
+
+/// Orientation errors of `poses` under `before` and `after`, when they carry orientations.
+pub fn orientation_before_after(
+    before: &Kinematics,
+    after: &Kinematics,
+    poses: &PoseSet,
+) -> Option<OrientationBeforeAfter> {
+    Some(OrientationBeforeAfter {
+        before: orientation_summary(before, poses)?,
+        after: orientation_summary(after, poses)?,
+    })
 }
