@@ -13,6 +13,8 @@
 mod cases;
 #[path = "cli_catalogue/fixture.rs"]
 mod fixture;
+#[path = "cli_catalogue/targets.rs"]
+mod targets;
 #[path = "cli_core/helpers.rs"]
 #[allow(dead_code)]
 mod helpers;
@@ -225,4 +227,10 @@ fn catalogue_axes_info_params() {
     run_table(f.path(), cases::axes());
     run_table(f.path(), cases::info());
     run_table(f.path(), cases::params());
+}
+
+#[test]
+fn catalogue_targets() {
+    let f = fixture::build(false);
+    run_table(f.path(), targets::targets());
 }

@@ -217,5 +217,61 @@ pub fn build(big: bool) -> tempfile::TempDir {
     write("r_bom.json", &format!("\u{feff}{report}"));
     let dup = report.replacen("{", "{\n  \"method\": \"kf\",", 1);
     write("r_dup.json", &dup);
+    targets(d);
     dir
+}
+
+/// Several targets per pose and 6-D poses (issue 10): simulated files and bad ones.
+fn targets(d: &std::path::Path) {
+    let read = |n: &str| std::fs::read_to_string(d.join(n)).unwrap();
+    let write = |n: &str, t: &str| std::fs::write(d.join(n), t).unwrap();
+    for (dir, extra) in [
+        ("tg", &["--targets", "A=0.003,0.004,0.162,B=0.05,0,0.15", "--missing-every", "3"][..]),
+        ("six", &["--orientations", "1"][..]),
+    ] {
+        urdfcal()
+            .current_dir(d)
+            .args(["simulate", "--out", dir, "--n-identify", "30", "--n-validate", "10"])
+            .args(extra)
+            .assert()
+            .success();
+    }
+    write("tgt_identify.csv", &read("tg/identify.csv"));
+    write("tgt_validate.csv", &read("tg/validate.csv"));
+    write("six_identify.csv", &read("six/identify.csv"));
+    write("six_validate.csv", &read("six/validate.csv"));
+    let tg = read("tg/identify.csv");
+    let lines: Vec<&str> = tg.lines().collect();
+    let header = lines[0];
+    let ncol = header.split(',').count();
+    // Rows 2 and 3 are one pose (two targets; pose 0 lacks a target): change a joint
+    // value of row 3 by 1e-7 (inconsistent), or give it row 2's target (twice at one
+    // pose); row 4 is another pose.
+    let cells = |i: usize| -> Vec<String> { lines[i].split(',').map(str::to_string).collect() };
+    let (r1, mut r2) = (cells(2), cells(3));
+    assert_eq!(r1[..7], r2[..7], "rows 2 and 3 are one pose");
+    let v: f64 = r2[3].parse().unwrap();
+    r2[3] = format!("{:?}", v + 1e-7);
+    write("tgt_near.csv", &format!("{header}\n{}\n{}\n", lines[2], r2.join(",")));
+    let mut r2 = cells(3);
+    r2[ncol - 2] = r1[ncol - 2].clone();
+    write("tgt_twice.csv", &format!("{header}\n{}\n{}\n", lines[2], r2.join(",")));
+    // A pose column with different joint values under one label.
+    let mut r3 = cells(4);
+    r3[ncol - 1] = r1[ncol - 1].clone();
+    write("tgt_pose.csv", &format!("{header}\n{}\n{}\n", lines[2], r3.join(",")));
+    let six = read("six/identify.csv");
+    let l6: Vec<&str> = six.lines().collect();
+    let h6 = l6[0];
+    let n6 = h6.split(',').count();
+    let mut q = l6[1].split(',').map(str::to_string).collect::<Vec<_>>();
+    q[n6 - 2] = "0.5".into(); // qw: the norm is no longer 1
+    write("q_bad.csv", &format!("{h6}\n{}\n{}\n", q.join(","), l6[2]));
+    let mut q = l6[2].split(',').map(str::to_string).collect::<Vec<_>>();
+    q[n6 - 1] = "2".into(); // sigma_rot of 2 rad
+    write("srot_big.csv", &format!("{h6}\n{}\n{}\n", l6[1], q.join(",")));
+    // The folders' names are parts of the files' (the cases copy files by name).
+    for dir in ["tg", "six"] {
+        std::fs::remove_dir_all(d.join(dir)).unwrap();
+    }
 }

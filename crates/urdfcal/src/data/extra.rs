@@ -463,6 +463,14 @@ impl PoseSet {
                 names.join(", ")
             ));
         }
+        if names.is_empty() {
+            return Err(format!(
+                "{} has a target column ({}), but the calibration has one tool point (no \
+                 target column)",
+                self.file,
+                self.extra.target_names.join(", ")
+            ));
+        }
         let map: Vec<usize> = self
             .extra
             .target_names

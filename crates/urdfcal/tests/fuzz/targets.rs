@@ -4,7 +4,7 @@
 //! | target | entry point | then |
 //! | --- | --- | --- |
 //! | `urdf` | `Urdf::parse` | invariants; `patch` without edits and with the current origins give the text back byte for byte; a random edit re-parses to the edited origin; chains from each root to its leaves; FK equal to a naive FK |
-//! | `poses` | `PoseSet::read`, `read_joints` | invariants; FK and the error statistics of `validate` are finite |
+//! | `poses` | `PoseSet::read`, `read_joints` | invariants (with targets: the rows of a pose agree, no target twice in one; orientations unit, `sigma_rot` in range); FK, per-target and orientation errors and the residual blocks are finite |
 //! | `sweeps` | `SweepSet::read` (with and without the chain's names) | invariants; `fit_sweeps` |
 //! | `corrections` | the `apply` paths: `Corrections` strictly, or the `origins` of a larger object | `edits`, `patch`, re-parse gives the corrected origins |
 //! | `report` | `CalibrationReport` (BOM skipped, as `validate --report`) | JSON round trip; `frames_on` and FK; its `origins` through `apply` |
@@ -491,6 +491,14 @@ const CSV_DICTIONARY: &[&str] = &[
     ",x_true,y_true,z_true",
     "joint",
     "target",
+    ",target",
+    ",target,pose",
+    "pose",
+    ",qx,qy,qz,qw,sigma_rot",
+    "qx",
+    "qw",
+    "sigma_rot",
+    "0.7071067811865476",
     "left_s0",
     "left_w2",
     "left_e1",
@@ -573,10 +581,79 @@ fn check_poses(input: &[u8]) -> Checked {
     {
         return bad(&format!("error statistics {s:?}"));
     }
+    extra_invariants(&p, chain)?;
     if let Some(q) = p.q().iter().find(|q| q.abs() > LIMIT_JOINT_RAD) {
         return absurd(format!("poses: joint value {q:e}"));
     }
     Ok(Verdict::Accepted)
+}
+
+/// Targets and orientations (issue 10): the reader's rules, and what `calibrate`
+/// evaluates on them (per-target errors, orientation errors, residual blocks).
+fn extra_invariants(p: &PoseSet, chain: &Chain) -> Result<(), String> {
+    let n = p.len();
+    let bad = |what: String| Err(format!("poses: {what}"));
+    let t = p.targets().len();
+    if t > 0 {
+        let mut seen: Vec<(usize, usize)> = Vec::new();
+        for i in 0..n {
+            let (k, pose) = (p.target_of(i), p.pose_of(i));
+            if k >= t || pose >= p.n_poses() {
+                return bad(format!("row {i}: target {k} or pose {pose} out of range"));
+            }
+            if seen.contains(&(pose, k)) {
+                return bad(format!("row {i}: target {k} twice at pose {pose}"));
+            }
+            seen.push((pose, k));
+            let first = (0..i).find(|&r| p.pose_of(r) == pose).unwrap_or(i);
+            let d = p
+                .joints(i)
+                .iter()
+                .zip(p.joints(first))
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            if d > 1e-9 {
+                return bad(format!("row {i}: joints differ by {d:e} from its pose's"));
+            }
+        }
+    } else if p.n_poses() != n {
+        return bad("poses without targets".into());
+    }
+    if let Some(o) = p.orientations() {
+        if o.len() != n {
+            return bad("orientation count".into());
+        }
+        for (i, q) in o.iter().enumerate() {
+            let s = p.sigma_rot_of(i).unwrap_or(f64::NAN);
+            if (q.into_inner().norm() - 1.0).abs() > 1e-12 || !(1e-6..=0.5).contains(&s) {
+                return bad(format!("row {i}: orientation {q:?} or sigma_rot {s}"));
+            }
+        }
+    }
+    if t == 0 && p.orientations().is_none() {
+        return Ok(());
+    }
+    let tchain = chain.with_targets(p.targets());
+    let tools = vec![Vector3::new(0.0, 0.0, 0.1); t.max(1)];
+    let params = tchain.nominal_params_targets(&tools);
+    let kin = tchain.kinematics(params.as_slice());
+    let errs = PoseErrors::of(&kin, p);
+    for ts in urdfcal::report::per_target(p, &errs) {
+        if !ts.summary.vs_measured.mean_m.is_finite() && ts.rows > 0 {
+            return bad(format!("target {}: {:?}", ts.target, ts.summary));
+        }
+    }
+    if let Some(e) = urdfcal::report::orientation_errors(&kin, p) {
+        if !e.iter().all(|x| x.is_finite() && *x <= std::f64::consts::PI + 1e-12) {
+            return bad("orientation error not in [0, π]".into());
+        }
+    }
+    let kept: Vec<usize> = (0..params.len()).collect();
+    let info = urdfcal::report::Information::of_points(&tchain, &params, &kept, p, 1e-3);
+    if !info.matrix().iter().all(|x| x.is_finite()) {
+        return bad("information not finite".into());
+    }
+    Ok(())
 }
 
 // -------------------------------------------------------------------------- sweeps
