@@ -13,11 +13,11 @@
 mod cases;
 #[path = "cli_catalogue/fixture.rs"]
 mod fixture;
-#[path = "cli_catalogue/targets.rs"]
-mod targets;
 #[path = "cli_core/helpers.rs"]
 #[allow(dead_code)]
 mod helpers;
+#[path = "cli_catalogue/targets.rs"]
+mod targets;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

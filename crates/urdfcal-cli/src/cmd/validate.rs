@@ -93,6 +93,10 @@ pub fn run(a: Args) -> CliResult {
         if errs.truth.is_some() {
             header.extend(["ex_true", "ey_true", "ez_true", "error_true"]);
         }
+        let with_targets = !poses.targets().is_empty();
+        if with_targets {
+            header.push("target");
+        }
         w.write_record(&header).map_err(anyhow::Error::from)?;
         for i in 0..poses.len() {
             let e: &Vector3<f64> = &errs.measured[i];
@@ -101,6 +105,9 @@ pub fn run(a: Args) -> CliResult {
             if let Some(t) = &errs.truth {
                 let e = t[i];
                 rec.extend([e.x, e.y, e.z, e.norm()].iter().map(|v| format!("{v:?}")));
+            }
+            if with_targets {
+                rec.push(poses.targets()[poses.target_of(i)].clone());
             }
             w.write_record(&rec).map_err(anyhow::Error::from)?;
         }

@@ -226,12 +226,28 @@ fn targets(d: &std::path::Path) {
     let read = |n: &str| std::fs::read_to_string(d.join(n)).unwrap();
     let write = |n: &str, t: &str| std::fs::write(d.join(n), t).unwrap();
     for (dir, extra) in [
-        ("tg", &["--targets", "A=0.003,0.004,0.162,B=0.05,0,0.15", "--missing-every", "3"][..]),
+        (
+            "tg",
+            &[
+                "--targets",
+                "A=0.003,0.004,0.162,B=0.05,0,0.15",
+                "--missing-every",
+                "3",
+            ][..],
+        ),
         ("six", &["--orientations", "1"][..]),
     ] {
         urdfcal()
             .current_dir(d)
-            .args(["simulate", "--out", dir, "--n-identify", "30", "--n-validate", "10"])
+            .args([
+                "simulate",
+                "--out",
+                dir,
+                "--n-identify",
+                "30",
+                "--n-validate",
+                "10",
+            ])
             .args(extra)
             .assert()
             .success();
@@ -252,14 +268,23 @@ fn targets(d: &std::path::Path) {
     assert_eq!(r1[..7], r2[..7], "rows 2 and 3 are one pose");
     let v: f64 = r2[3].parse().unwrap();
     r2[3] = format!("{:?}", v + 1e-7);
-    write("tgt_near.csv", &format!("{header}\n{}\n{}\n", lines[2], r2.join(",")));
+    write(
+        "tgt_near.csv",
+        &format!("{header}\n{}\n{}\n", lines[2], r2.join(",")),
+    );
     let mut r2 = cells(3);
     r2[ncol - 2] = r1[ncol - 2].clone();
-    write("tgt_twice.csv", &format!("{header}\n{}\n{}\n", lines[2], r2.join(",")));
+    write(
+        "tgt_twice.csv",
+        &format!("{header}\n{}\n{}\n", lines[2], r2.join(",")),
+    );
     // A pose column with different joint values under one label.
     let mut r3 = cells(4);
     r3[ncol - 1] = r1[ncol - 1].clone();
-    write("tgt_pose.csv", &format!("{header}\n{}\n{}\n", lines[2], r3.join(",")));
+    write(
+        "tgt_pose.csv",
+        &format!("{header}\n{}\n{}\n", lines[2], r3.join(",")),
+    );
     let six = read("six/identify.csv");
     let l6: Vec<&str> = six.lines().collect();
     let h6 = l6[0];
@@ -269,7 +294,10 @@ fn targets(d: &std::path::Path) {
     write("q_bad.csv", &format!("{h6}\n{}\n{}\n", q.join(","), l6[2]));
     let mut q = l6[2].split(',').map(str::to_string).collect::<Vec<_>>();
     q[n6 - 1] = "2".into(); // sigma_rot of 2 rad
-    write("srot_big.csv", &format!("{h6}\n{}\n{}\n", l6[1], q.join(",")));
+    write(
+        "srot_big.csv",
+        &format!("{h6}\n{}\n{}\n", l6[1], q.join(",")),
+    );
     // The folders' names are parts of the files' (the cases copy files by name).
     for dir in ["tg", "six"] {
         std::fs::remove_dir_all(d.join(dir)).unwrap();

@@ -644,7 +644,10 @@ fn extra_invariants(p: &PoseSet, chain: &Chain) -> Result<(), String> {
         }
     }
     if let Some(e) = urdfcal::report::orientation_errors(&kin, p) {
-        if !e.iter().all(|x| x.is_finite() && *x <= std::f64::consts::PI + 1e-12) {
+        if !e
+            .iter()
+            .all(|x| x.is_finite() && *x <= std::f64::consts::PI + 1e-12)
+        {
             return bad("orientation error not in [0, π]".into());
         }
     }
