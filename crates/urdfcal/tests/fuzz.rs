@@ -140,10 +140,11 @@ fn engine_catches_panics_hangs_and_invariants() {
         out: out.path().to_path_buf(),
     };
     // The corpus in name order: crlf_comment_extra.csv (hangs), identify.csv (1389
-    // bytes: invariant), no_sigma.csv (642 bytes: panics).
+    // bytes: invariant), no_sigma.csv (642 bytes: panics), six.csv and targets.csv
+    // (short: panic).
     let stats = engine::run_with(&target, &settings);
-    assert_eq!(stats.execs, 3);
-    assert_eq!(stats.failures.len(), 3, "{:?}", stats.failures);
+    assert_eq!(stats.execs, 5);
+    assert_eq!(stats.failures.len(), 5, "{:?}", stats.failures);
     assert!(
         stats.failures[0].starts_with("hang"),
         "{:?}",
@@ -160,5 +161,5 @@ fn engine_catches_panics_hangs_and_invariants() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .filter(|n| !n.contains("slowest"))
         .collect();
-    assert_eq!(saved.len(), 3, "{saved:?}");
+    assert_eq!(saved.len(), 5, "{saved:?}");
 }

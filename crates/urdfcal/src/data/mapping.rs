@@ -478,7 +478,10 @@ mod tests {
         let p = ReadOptions::parse_columns("x=x1, y=y1,z=z1,sigma=s").unwrap();
         assert_eq!(p[3], ("sigma".to_string(), "s".to_string()));
         let e = ReadOptions::parse_columns("xx=x1").unwrap_err();
-        assert!(e.message.contains("did you mean 'x'"), "{e}");
+        assert!(
+            e.message.contains("did you mean") && e.message.contains("'x'"),
+            "{e}"
+        );
         let e = ReadOptions::parse_joint_map("a=b,a=c").unwrap_err();
         assert!(e.message.contains("twice"), "{e}");
         let e = ReadOptions::parse_joint_map("a").unwrap_err();
