@@ -35,6 +35,13 @@ pub fn targets() -> Vec<Case> {
         .stdout(&["lm", "ekf"]),
         case("targets: fk", &format!("fk {r} --joints tgt_validate.csv"), 0, &["target"]),
         case(
+            "fk with one tool point per target",
+            &format!("fk {r} {tools} --joints tgt_validate.csv"),
+            0,
+            &[],
+        )
+        .stdout(&["x_A,y_A,z_A,x_B,y_B,z_B,qx"]),
+        case(
             "kf on several targets",
             &format!("calibrate {r} {tools} --poses tgt_identify.csv --method kf --out o.urdf"),
             2,
