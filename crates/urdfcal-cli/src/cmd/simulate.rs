@@ -108,7 +108,7 @@ impl SimArgs {
         }
         let r = match self.scenario() {
             Scenario::PaperTable3 | Scenario::PaperTable1 | Scenario::PaperExperiment => {
-                if robot.urdf.is_some() || robot.tip.is_some() || tool.tool.is_some() {
+                if robot.urdf.is_some() || robot.tip.is_some() || tool.is_given() {
                     return Err(CliError::with_hint(
                         "the paper scenarios use the embedded Baxter's left arm (base -> left_wrist, the paper's tool point)",
                         "use --scenario random to simulate another robot or chain",
@@ -133,7 +133,7 @@ impl SimArgs {
                     &urdf,
                     &base,
                     &tip,
-                    tool.point(),
+                    tool.single()?,
                     sigma_pos_m,
                     sigma_rot_rad,
                     seed,
@@ -172,10 +172,13 @@ pub struct Args {
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
+    #[command(flatten)]
+    multi: crate::targets::MultiArgs,
 }
 
 pub fn run(a: Args) -> CliResult {
     let (s, twin) = a.sim.run_full(&a.robot, &a.tool)?;
+    let s = a.multi.apply(s, &a.sim)?;
     write_simulation(&a.out, &s, &a.sim, twin.as_ref())?;
     eprintln!(
         "wrote {}: nominal.urdf actual.urdf truth.json identify.csv ({} poses) validate.csv ({} poses) sweeps.csv ({} sweeps)",

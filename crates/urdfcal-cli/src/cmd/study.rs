@@ -62,7 +62,7 @@ pub fn run(a: Args) -> CliResult {
     let scenario = a.sim.scenario();
     let urdf = a.robot.load_urdf()?;
     let (base, tip) = a.robot.chain_ends(&urdf)?;
-    let tool = a.tool.point();
+    let tool = a.tool.single()?;
     let (frame_xyz, frame_rpy) = a.sim.twin.tracker_frame(false);
     let robot = |seed: u64| {
         match scenario {

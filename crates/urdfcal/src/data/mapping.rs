@@ -217,8 +217,22 @@ pub fn parse_pairs(option: &'static str, s: &str) -> Result<Vec<(String, String)
 }
 
 /// The measured columns `--columns` may rename.
-pub const MAPPABLE_COLUMNS: [&str; 9] = [
-    "x", "y", "z", "sigma", "x_true", "y_true", "z_true", "joint", "target",
+pub const MAPPABLE_COLUMNS: [&str; 15] = [
+    "x",
+    "y",
+    "z",
+    "sigma",
+    "x_true",
+    "y_true",
+    "z_true",
+    "joint",
+    "target",
+    "pose",
+    "qx",
+    "qy",
+    "qz",
+    "qw",
+    "sigma_rot",
 ];
 
 /// How to read a poses or sweeps file whose columns, joint names or units differ from
@@ -464,7 +478,10 @@ mod tests {
         let p = ReadOptions::parse_columns("x=x1, y=y1,z=z1,sigma=s").unwrap();
         assert_eq!(p[3], ("sigma".to_string(), "s".to_string()));
         let e = ReadOptions::parse_columns("xx=x1").unwrap_err();
-        assert!(e.message.contains("did you mean 'x'"), "{e}");
+        assert!(
+            e.message.contains("did you mean") && e.message.contains("'x'"),
+            "{e}"
+        );
         let e = ReadOptions::parse_joint_map("a=b,a=c").unwrap_err();
         assert!(e.message.contains("twice"), "{e}");
         let e = ReadOptions::parse_joint_map("a").unwrap_err();

@@ -478,6 +478,7 @@ pub fn simulate_twin(
             truth: Some(Vec::with_capacity(n)),
             lines: (2..n + 2).collect(),
             ignored_columns: vec![],
+            extra: Default::default(),
         };
         let mut q_m = Vec::with_capacity(dof);
         for _ in 0..n {
