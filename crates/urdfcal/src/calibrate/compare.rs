@@ -250,7 +250,11 @@ pub fn compare_with_progress(
         }
         let result =
             calibrate(chain, nominal, Some(data.identify), data.sweeps, &m.opts).map(|c| {
-                let s = PoseErrors::of(&chain.kinematics(c.params.as_slice()), validate).summary();
+                let s = PoseErrors::of(
+                    &chain.kinematics(c.params.as_slice()),
+                    &c.model_poses(chain, validate),
+                )
+                .summary();
                 (c, s)
             });
         outcomes.push(MethodOutcome {

@@ -163,7 +163,8 @@ pub(super) fn select_on_data(
 
     // Structural rank over random joint vectors.
     let random = random_poses(chain, candidates.len() + 20);
-    let random_points = PointMeasurements::new(&random, vec![typical_sigma; random.len()]);
+    let random_points = PointMeasurements::new(&random, vec![typical_sigma; random.len()])
+        .with_compliance(points.compliance());
     let structural_rank = scaled_rank(
         &jacobian(chain, start, candidates, &random_points, priors, params)?,
         opts,
@@ -174,7 +175,8 @@ pub(super) fn select_on_data(
     let n = poses.len();
     let mut j = None;
     if let Some((sub, sub_sigma, _)) = analysis_subset(points) {
-        let sub_points = PointMeasurements::new(&sub, sub_sigma);
+        let sub_points =
+            PointMeasurements::new(&sub, sub_sigma).with_compliance(points.compliance());
         let js = jacobian(chain, start, candidates, &sub_points, priors, params)?;
         if scaled_rank(&js, opts) >= structural_rank {
             j = Some(js);
@@ -266,10 +268,12 @@ pub fn identifiability(
     let registry = Registry::new(chain);
     let sigma = pose_sigmas(chain, poses, opts.sigma_m)?;
     let cands = candidates(&registry, &opts.nonlinear)?;
-    let points = PointMeasurements::new(poses, sigma);
+    let model =
+        super::compliance::model_in_use(chain, &registry, nominal, &cands, &opts.nonlinear)?;
+    let points = PointMeasurements::new(poses, sigma).with_compliance(model);
     let priors = AxisPriors::new(chain, priors);
     let params = param_priors(&registry, nominal, &cands, &opts.nonlinear);
-    select_on_data(
+    let selection = select_on_data(
         chain,
         &registry,
         nominal,
@@ -278,5 +282,6 @@ pub fn identifiability(
         &priors,
         &params,
         &ident_options(&opts.nonlinear),
-    )
+    )?;
+    Ok(super::compliance::explain_fixed(chain, selection))
 }

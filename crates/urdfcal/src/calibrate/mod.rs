@@ -33,6 +33,7 @@
 //! that reproduces the paper's Table 4 (`P0 = Q = 1e-4 m²`, `R = 1e-2 mm²`).
 
 pub mod compare;
+pub mod compliance;
 mod error;
 pub mod fingerprint;
 pub mod frame;

@@ -69,12 +69,15 @@ impl Default for WeakRule {
 }
 
 impl WeakRule {
-    /// The standard error above which a parameter of `unit` is weak.
+    /// The standard error above which a parameter of `unit` is weak. Compliances and
+    /// the payload mass are never weak (infinite threshold): whether the data determine
+    /// them is the bound of [`crate::calibrate::NonlinearOptions::max_std_compliance`].
     pub fn threshold(&self, unit: Unit) -> f64 {
         self.factor
             * match unit {
                 Unit::Metre => self.scale_m,
                 Unit::Radian => self.scale_rad,
+                Unit::RadianPerNewtonMetre | Unit::MetrePerNewton | Unit::Kilogram => f64::INFINITY,
             }
     }
 }
@@ -126,6 +129,7 @@ impl GroupPriors {
             .map(|e| match e.unit {
                 Unit::Metre => format!("{} {} mm", e.group, fmt_num(e.sigma * 1e3)),
                 Unit::Radian => format!("{} {} mrad", e.group, fmt_num(e.sigma * 1e3)),
+                u => format!("{} {} {}", e.group, fmt_num(e.sigma), u.symbol()),
             })
             .collect::<Vec<_>>()
             .join(", ")
@@ -185,6 +189,12 @@ impl FromStr for GroupPriors {
                 Group::Positions | Group::Tool => unit == Unit::Metre,
                 Group::Orientations => unit == Unit::Radian,
                 Group::Offsets | Group::Base => true,
+                Group::Compliance | Group::Payload => {
+                    return Err(ParsePriorError(format!(
+                        "'{item}': --prior takes geometric groups only (positions, \
+                         orientations, offsets, base, tool), not {group}"
+                    )))
+                }
             };
             if !allowed {
                 return Err(ParsePriorError(format!(

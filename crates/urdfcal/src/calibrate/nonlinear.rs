@@ -158,22 +158,26 @@ pub(super) fn run(
         }
     }
     let cands = candidates(&out.registry, nl)?;
+    let compliance =
+        super::compliance::model_in_use(chain, &out.registry, &out.nominal, &cands, nl)?;
+    out.compliance = compliance.cloned();
     let data = Data {
         chain,
-        points: PointMeasurements::new(poses, sigma),
+        points: PointMeasurements::new(poses, sigma).with_compliance(compliance),
         priors: AxisPriors::new(chain, &priors),
         params: param_priors(&out.registry, &out.nominal, &cands, nl),
     };
     let selection = select_on_data(
         chain,
         &out.registry,
-        &out.nominal,
+        &super::compliance::analysis_point(chain, &out.nominal, &cands),
         &cands,
         &data.points,
         &data.priors,
         &data.params,
         &ident_options(nl),
     )?;
+    let selection = super::compliance::explain_fixed(chain, selection);
     out.priors = nl.priors.clone();
     match opts.method {
         Method::Ekf => run_ekf(&data, &selection, nl, out)?,
@@ -264,6 +268,8 @@ fn check_solution(
         let bound = |i: usize| match reg.params[i].unit {
             Unit::Metre => nl.max_std_m,
             Unit::Radian => nl.max_std_rad,
+            Unit::RadianPerNewtonMetre | Unit::MetrePerNewton => nl.max_std_compliance,
+            Unit::Kilogram => nl.max_std_payload_kg,
         };
         let se_of = |i: usize| remaining.iter().position(|r| *r == i).map(|k| se[k]);
         let undetermined = |i: usize| se_of(i).is_some_and(|s| s.is_nan() || s > bound(i));
@@ -325,7 +331,9 @@ fn information(data: &Data<'_>, at: &Params, kept: &[usize]) -> Result<Informati
         let problem = data.problem(at, kept)?;
         return Ok(Information::of_problem(&problem, &at.select(kept)));
     };
-    let points = PointMeasurements::new(&sub, sigma).weighted(weight);
+    let points = PointMeasurements::new(&sub, sigma)
+        .weighted(weight)
+        .with_compliance(data.points.compliance());
     let kinds: Vec<&dyn Measurements> = vec![&points, &data.priors, &data.params];
     let problem = Problem::new(data.chain, at, kept.to_vec(), kinds)?;
     Ok(Information::of_problem(&problem, &at.select(kept)))
@@ -498,6 +506,10 @@ fn run_ekf(
                     None => match out.registry.params[i].unit {
                         Unit::Metre => cfg.prior_std_m,
                         Unit::Radian => cfg.prior_std_rad,
+                        Unit::RadianPerNewtonMetre | Unit::MetrePerNewton => {
+                            cfg.prior_std_compliance
+                        }
+                        Unit::Kilogram => cfg.prior_std_payload_kg,
                     },
                 })
                 .collect();

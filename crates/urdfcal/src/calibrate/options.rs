@@ -261,6 +261,21 @@ pub struct EkfConfig {
     pub prior_std_rad: f64,
     /// Passes over the poses (default 1 = the plain EKF; see [`crate::estimate::ekf`]).
     pub passes: usize,
+    /// Prior standard deviation of compliances (rad/(N·m), or m/N), prior centred on
+    /// the start value. Default `2e-3` (stiffness 500 N·m/rad).
+    #[serde(default = "default_prior_compliance")]
+    pub prior_std_compliance: f64,
+    /// Prior standard deviation of the payload mass (kg). Default `2`.
+    #[serde(default = "default_prior_payload")]
+    pub prior_std_payload_kg: f64,
+}
+
+fn default_prior_compliance() -> f64 {
+    2e-3
+}
+
+fn default_prior_payload() -> f64 {
+    2.0
 }
 
 impl Default for EkfConfig {
@@ -270,6 +285,8 @@ impl Default for EkfConfig {
             prior_std_m: 5e-3,
             prior_std_rad: 10e-3,
             passes: 1,
+            prior_std_compliance: default_prior_compliance(),
+            prior_std_payload_kg: default_prior_payload(),
         }
     }
 }
@@ -300,6 +317,14 @@ pub struct NonlinearOptions {
     pub max_std_m: f64,
     /// The same for angles (rad). Default `0.1`.
     pub max_std_rad: f64,
+    /// The same for compliances (rad/(N·m), or m/N). Default `0.01` (a stiffness
+    /// of 100 N·m/rad: softer than any robot joint that holds its own arm).
+    pub max_std_compliance: f64,
+    /// The same for the payload mass (kg). Default `10`.
+    pub max_std_payload_kg: f64,
+    /// The URDF's masses, gravity and payload point: needed by the groups
+    /// `compliance` and `payload` ([`crate::model::compliance`]). Default none.
+    pub compliance: Option<crate::model::ComplianceModel>,
     /// EKF settings.
     pub ekf: EkfConfig,
     /// Weakly determined parameters: fixed unless [`WeakRule::keep`]
@@ -329,6 +354,9 @@ impl Default for NonlinearOptions {
             rank_tol: 1e-8,
             max_std_m: 0.1,
             max_std_rad: 0.1,
+            max_std_compliance: 0.01,
+            max_std_payload_kg: 10.0,
+            compliance: None,
             ekf: EkfConfig::default(),
             weak: WeakRule::default(),
             fix: Vec::new(),

@@ -227,6 +227,10 @@ pub struct CalibrationReport {
     /// The cross-validated model choice (`--select cv`).
     #[serde(default)]
     pub model_selection: Option<ModelSelection>,
+    /// Joint compliances and payload, when the fit used the compliant model
+    /// ([`crate::calibrate::compliance`]; also written as `compliance.json`).
+    #[serde(default)]
+    pub compliance: Option<super::compliance::ComplianceFile>,
 }
 
 impl CalibrationReport {
@@ -260,23 +264,36 @@ impl CalibrationReport {
             .collect();
         let nominal_kin = chain.kinematics(cal.nominal.as_slice());
         let kin = chain.kinematics(cal.params.as_slice());
+        // A compliant model is evaluated at the deflected joint values.
+        let deflect = |params: &Params, p: &PoseSet| match &cal.compliance {
+            Some(m) => m.deflect_poses(chain, params.as_slice(), p),
+            None => p.clone(),
+        };
         let before_after = |p: &PoseSet| BeforeAfter {
             file: p.file.clone(),
             n_poses: p.len(),
-            before: PoseErrors::of(&nominal_kin, p).summary(),
-            after: PoseErrors::of(&kin, p).summary(),
+            before: PoseErrors::of(&nominal_kin, &deflect(&cal.nominal, p)).summary(),
+            after: PoseErrors::of(&kin, &deflect(&cal.params, p)).summary(),
         };
         // Everything below is linear in σ, so the a-posteriori σ scales it.
         let scale = cal.sigma_scale();
         let bound = match (identify, validate) {
-            (Some(id), Some(v)) => {
-                estimation_bound(chain, &cal.params, &cal.estimated, id, v, sigma_m).map(|b| {
-                    Bound {
-                        vs_truth_mean_m: b.vs_truth_mean_m * scale,
-                        vs_measured_mean_m: b.vs_measured_mean_m * scale,
-                    }
-                })
+            (Some(id), Some(v)) => match &cal.compliance {
+                Some(m) => crate::report::compliant_estimation_bound(
+                    chain,
+                    &cal.params,
+                    &cal.estimated,
+                    id,
+                    v,
+                    sigma_m,
+                    m,
+                ),
+                None => estimation_bound(chain, &cal.params, &cal.estimated, id, v, sigma_m),
             }
+            .map(|b| Bound {
+                vs_truth_mean_m: b.vs_truth_mean_m * scale,
+                vs_measured_mean_m: b.vs_measured_mean_m * scale,
+            }),
             _ => None,
         };
         // The noise floor of the poses the errors are shown on (the validation poses,
@@ -397,6 +414,7 @@ impl CalibrationReport {
             out_file: None,
             priors: cal.priors.clone(),
             model_selection: cal.model_selection.clone(),
+            compliance: super::compliance::ComplianceFile::of(chain, cal),
         }
     }
 }

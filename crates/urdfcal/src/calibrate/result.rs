@@ -57,6 +57,9 @@ pub struct Calibration {
     pub priors: Option<GroupPriors>,
     /// The cross-validated model choice (`--select cv`).
     pub model_selection: Option<ModelSelection>,
+    /// The compliance model when the fit used it ([`crate::calibrate::compliance`]):
+    /// then `params` holds the compliances and the payload mass.
+    pub compliance: Option<crate::model::ComplianceModel>,
 }
 
 /// A weakly determined parameter ([`crate::calibrate::model`]).
@@ -95,6 +98,7 @@ impl Calibration {
             weak: vec![],
             priors: None,
             model_selection: None,
+            compliance: None,
         }
     }
 

@@ -36,6 +36,9 @@ pub fn calibrate(
         })
     };
     out.sigma_fixed = opts.sigma_fixed;
+    if !matches!(method, Method::Lm | Method::Ekf) {
+        super::compliance::refuse_linear(method.as_str(), &opts.nonlinear.groups)?;
+    }
     if matches!(method, Method::Lm | Method::Ekf) {
         let p = need_poses()?;
         if let Some(cv) = &opts.nonlinear.select {
@@ -85,6 +88,11 @@ fn residual_scale(chain: &Chain, cal: &Calibration, poses: &PoseSet, sigma_m: f6
         return None;
     }
     let kin = chain.kinematics(cal.params.as_slice());
+    let deflected = cal
+        .compliance
+        .as_ref()
+        .map(|m| m.deflect_poses(chain, cal.params.as_slice(), poses));
+    let poses = deflected.as_ref().unwrap_or(poses);
     let chi2: f64 = (0..poses.len())
         .map(|i| {
             let r = kin.tool_position(poses.joints(i)) - poses.measured()[i];

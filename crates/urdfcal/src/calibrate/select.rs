@@ -184,6 +184,7 @@ pub fn cross_validate(
             match calibrate(chain, nominal, Some(train), sweeps, &o) {
                 Ok(cal) => {
                     let kin = chain.kinematics(cal.params.as_slice());
+                    let test = &cal.model_poses(chain, test);
                     sq += (0..test.len())
                         .map(|i| {
                             (kin.tool_position(test.joints(i)) - test.measured[i]).norm_squared()

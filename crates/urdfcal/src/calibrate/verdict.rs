@@ -123,7 +123,10 @@ impl Usability {
         let (mut validation_mean_m, mut stated_noise_floor_m) = (None, None);
         if let Some(v) = validate.filter(|v| !v.is_empty() && v.measured().len() == v.len()) {
             let kin = chain.kinematics(cal.params.as_slice());
-            let mean = PoseErrors::of(&kin, v).summary().vs_measured.mean_m;
+            let mean = PoseErrors::of(&kin, &cal.model_poses(chain, v))
+                .summary()
+                .vs_measured
+                .mean_m;
             let floor = (0..v.len())
                 .map(|i| noise_floor_mean(v.sigma_of(i, sigma_m).max(MIN_TEST_SIGMA_M)))
                 .sum::<f64>()
@@ -165,6 +168,7 @@ fn robust_scale(chain: &Chain, cal: &Calibration, poses: &PoseSet, sigma_m: f64)
         return None;
     }
     let kin = chain.kinematics(cal.params.as_slice());
+    let poses = &cal.model_poses(chain, poses);
     let mut u: Vec<f64> = (0..poses.len())
         .map(|i| {
             (kin.tool_position(poses.joints(i)) - poses.measured()[i]).norm()

@@ -161,6 +161,9 @@ fn unit_scale(u: Unit) -> &'static str {
     match u {
         Unit::Metre => "mm",
         Unit::Radian => "mrad",
+        Unit::RadianPerNewtonMetre => "mrad/(N m)",
+        Unit::MetrePerNewton => "mm/N",
+        Unit::Kilogram => "g",
     }
 }
 

@@ -98,9 +98,9 @@ pub struct MassModel {
     masses: Vec<PointMass>,
     /// Per movable joint: index of its child link in [`Chain::links`], unit axis in the
     /// joint frame, motion.
-    joints: Vec<(usize, Vector3<f64>, Motion)>,
+    pub(super) joints: Vec<(usize, Vector3<f64>, Motion)>,
     /// Per chain link: the movable joint it hangs after.
-    after_joint: Vec<Option<usize>>,
+    pub(super) after_joint: Vec<Option<usize>>,
     massless: Vec<String>,
     held: Vec<(String, JointKind)>,
 }

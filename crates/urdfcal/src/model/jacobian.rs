@@ -174,6 +174,8 @@ impl Kinematics {
                 put::<ROWS>(d, base + 6 + k, 3, &zero);
             }
         }
+        // The non-geometric slots (compliances, payload mass) do not move the chain.
+        d[ROWS * (base + 9)..].fill(0.0);
         if ROWS == 6 {
             (r_tip, p + r * self.tip_trans)
         } else {

@@ -6,8 +6,11 @@
 //! [tx, ty, tz, dphi_x, dphi_y, dphi_z, offset]
 //! ```
 //!
-//! followed by the base frame at `7n..7n+6` (`[bx, by, bz, brx, bry, brz]`) and the tool
-//! point at `7n+6..7n+9` (`[x, y, z]`), `7n + 9` slots in all. Joint `j`'s frame is
+//! followed by the base frame at `7n..7n+6` (`[bx, by, bz, brx, bry, brz]`), the tool
+//! point at `7n+6..7n+9` (`[x, y, z]`), then the non-geometric slots: the joint
+//! compliances `c_j` at `7n+9..8n+9` (rad/(N·m), see [`super::compliance`]) and the
+//! payload mass at `8n+9` (kg), `8n + 10` slots in all. The kinematics ignore the last
+//! `n + 1` slots (their columns of the kinematic Jacobians are zero). Joint `j`'s frame is
 //!
 //! ```text
 //! prev_from_parent_j · Trans(t_j) · R(rpy_nominal_j) · Exp(dphi_j) · Motion(axis_j, q_j + offset_j)
@@ -19,7 +22,10 @@
 //! ```
 //! use urdfcal::model::Layout;
 //! let layout = Layout { n_joints: 7 };
-//! assert_eq!(layout.len(), 58);
+//! assert_eq!(layout.len(), 66);
+//! assert_eq!(layout.geometric_len(), 58);
+//! assert_eq!(layout.compliance(0), 58);
+//! assert_eq!(layout.payload_mass(), 65);
 //! assert_eq!(layout.dphi(1), 10);
 //! assert_eq!(layout.tool(), 55);
 //! ```
@@ -35,9 +41,25 @@ pub struct Layout {
 pub const SLOTS_PER_JOINT: usize = 7;
 
 impl Layout {
-    /// Number of slots: `7 n + 9`.
+    /// Number of slots: `8 n + 10` (geometry, then compliances and payload mass).
     pub fn len(&self) -> usize {
+        self.geometric_len() + self.n_joints + 1
+    }
+
+    /// Number of geometric slots (joints, base, tool): `7 n + 9`; the kinematics read
+    /// only these.
+    pub fn geometric_len(&self) -> usize {
         SLOTS_PER_JOINT * self.n_joints + 9
+    }
+
+    /// The compliance slot of `joint` (rad/(N·m)).
+    pub fn compliance(&self, joint: usize) -> usize {
+        self.geometric_len() + joint
+    }
+
+    /// The payload-mass slot (kg).
+    pub fn payload_mass(&self) -> usize {
+        self.geometric_len() + self.n_joints
     }
 
     /// Never true (the base and tool slots are always there); for clippy's sake.

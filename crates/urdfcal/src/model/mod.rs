@@ -14,7 +14,8 @@
 //! [`Chain::kinematics`] precomputes a [`Kinematics`] for one parameter vector; it
 //! evaluates forward kinematics ([`kinematics`]) and Jacobians ([`jacobian`]) for many
 //! joint vectors without allocating. [`gravity`] gives the joint torques that hold the
-//! chain against gravity, from the URDF's `<inertial>` masses.
+//! chain against gravity, from the URDF's `<inertial>` masses, and [`compliance`] the
+//! joints' deflection under those torques.
 //!
 //! ```
 //! use nalgebra::Vector3;
@@ -37,6 +38,7 @@
 
 pub mod axis_jacobian;
 pub mod chain;
+pub mod compliance;
 pub mod error;
 pub mod gravity;
 pub mod jacobian;
@@ -49,6 +51,7 @@ pub(crate) mod trig;
 
 pub use axis_jacobian::AxisGeometry;
 pub use chain::{Chain, ChainJoint, ChainLink, Motion};
+pub use compliance::ComplianceModel;
 pub use error::{ChainError, ModelError};
 pub use gravity::{GravityError, GravityTorques, MassModel, Payload};
 pub use kinematics::Kinematics;

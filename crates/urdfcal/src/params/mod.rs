@@ -5,6 +5,9 @@
 //! (orientation error, rad), `<joint>.offset` (joint offset, rad or m), `base.{x,y,z}`
 //! (m), `base.{rx,ry,rz}` (base rotation vector, rad) and `tool.{x,y,z}` (m). Parameters
 //! fall into the [`Group`]s `positions`, `orientations`, `offsets`, `base`, `tool`.
+//! Two non-geometric groups follow (see [`crate::model::compliance`]): `compliance`, one
+//! `<joint>.compliance` per movable joint (rad/(N·m), or m/N for a prismatic joint), and
+//! `payload`, the single `payload.mass` (kg).
 //!
 //! ```
 //! use urdfcal::model::Chain;
@@ -17,7 +20,9 @@
 //! </robot>"#, "one.urdf").unwrap();
 //! let chain = Chain::new(&urdf, "base", "hand").unwrap();
 //! let reg = Registry::new(&chain);
-//! assert_eq!(reg.len(), 16);
+//! assert_eq!(reg.len(), 18);
+//! assert_eq!(reg.index_of("left_s0.compliance"), Some(16));
+//! assert_eq!(reg.index_of("payload.mass"), Some(17));
 //! assert_eq!(reg.index_of("left_s0.dphi.z"), Some(5));
 //! assert_eq!(reg.index_of("tool.x"), Some(13));
 //! let groups: Vec<Group> = "offsets,tool".split(',').map(|s| s.parse().unwrap()).collect();
@@ -45,10 +50,15 @@ pub enum Group {
     Base,
     /// Tool point.
     Tool,
+    /// Joint compliances (rad/(N·m)): the joint deflects by `c_j · g_j(q)` under gravity.
+    Compliance,
+    /// Payload mass (kg) at the payload point.
+    Payload,
 }
 
 impl Group {
-    /// All five groups, in the order their slots first appear in the full vector.
+    /// The five geometric groups, in the order their slots first appear in the full
+    /// vector.
     pub const ALL: [Group; 5] = [
         Group::Positions,
         Group::Orientations,
@@ -56,6 +66,15 @@ impl Group {
         Group::Base,
         Group::Tool,
     ];
+
+    /// The non-geometric groups (after [`Group::ALL`] in the full vector): only the
+    /// nonlinear methods estimate them, from the URDF's masses.
+    pub const NON_GEOMETRIC: [Group; 2] = [Group::Compliance, Group::Payload];
+
+    /// Whether the group is [`Group::Compliance`] or [`Group::Payload`].
+    pub fn is_non_geometric(self) -> bool {
+        Group::NON_GEOMETRIC.contains(&self)
+    }
 
     /// The command-line spelling.
     pub fn as_str(self) -> &'static str {
@@ -65,6 +84,8 @@ impl Group {
             Group::Offsets => "offsets",
             Group::Base => "base",
             Group::Tool => "tool",
+            Group::Compliance => "compliance",
+            Group::Payload => "payload",
         }
     }
 }
@@ -78,7 +99,7 @@ impl fmt::Display for Group {
 /// An unknown parameter group name.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown parameter group '{input}'; valid groups: positions, orientations, offsets, base, tool"
+    "unknown parameter group '{input}'; valid groups: positions, orientations, offsets, base, tool, compliance, payload"
 )]
 #[non_exhaustive]
 pub struct ParseGroupError {
@@ -93,6 +114,7 @@ impl FromStr for Group {
         let t = s.trim().to_ascii_lowercase();
         Group::ALL
             .into_iter()
+            .chain(Group::NON_GEOMETRIC)
             .find(|g| g.as_str() == t)
             .ok_or_else(|| ParseGroupError {
                 input: s.to_string(),
@@ -139,6 +161,13 @@ pub enum ParamKind {
         /// Component: 0, 1, 2 for x, y, z.
         axis: usize,
     },
+    /// Compliance `c_j` of a movable joint (rad/(N·m), m/N for a prismatic joint).
+    Compliance {
+        /// Index of the movable joint in [`Chain::joints`].
+        joint: usize,
+    },
+    /// Payload mass (kg).
+    PayloadMass,
 }
 
 impl ParamKind {
@@ -147,7 +176,8 @@ impl ParamKind {
         match self {
             ParamKind::OriginXyz { joint, .. }
             | ParamKind::Dphi { joint, .. }
-            | ParamKind::Offset { joint } => Some(joint),
+            | ParamKind::Offset { joint }
+            | ParamKind::Compliance { joint } => Some(joint),
             _ => None,
         }
     }
@@ -160,11 +190,14 @@ impl ParamKind {
             ParamKind::Offset { .. } => Group::Offsets,
             ParamKind::BaseXyz { .. } | ParamKind::BaseRot { .. } => Group::Base,
             ParamKind::Tool { .. } => Group::Tool,
+            ParamKind::Compliance { .. } => Group::Compliance,
+            ParamKind::PayloadMass => Group::Payload,
         }
     }
 }
 
-/// Unit of a parameter. Serialised as its SI symbol (`"m"`, `"rad"`).
+/// Unit of a parameter. Serialised as its SI symbol (`"m"`, `"rad"`, `"rad/(N m)"`,
+/// `"m/N"`, `"kg"`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Unit {
     /// Metres.
@@ -173,15 +206,32 @@ pub enum Unit {
     /// Radians.
     #[serde(rename = "rad")]
     Radian,
+    /// Compliance of a revolute joint, rad/(N·m).
+    #[serde(rename = "rad/(N m)")]
+    RadianPerNewtonMetre,
+    /// Compliance of a prismatic joint, m/N.
+    #[serde(rename = "m/N")]
+    MetrePerNewton,
+    /// Kilograms.
+    #[serde(rename = "kg")]
+    Kilogram,
 }
 
 impl Unit {
-    /// SI symbol: `m` or `rad`.
+    /// SI symbol: `m`, `rad`, `rad/(N m)`, `m/N`, `kg`.
     pub fn symbol(self) -> &'static str {
         match self {
             Unit::Metre => "m",
             Unit::Radian => "rad",
+            Unit::RadianPerNewtonMetre => "rad/(N m)",
+            Unit::MetrePerNewton => "m/N",
+            Unit::Kilogram => "kg",
         }
+    }
+
+    /// Whether the unit is a geometric one (m or rad).
+    pub fn is_geometric(self) -> bool {
+        matches!(self, Unit::Metre | Unit::Radian)
     }
 }
 
@@ -194,7 +244,7 @@ pub struct Param {
     pub name: String,
     /// Its group (`kind.group()`).
     pub group: Group,
-    /// Unit of its value: metres or radians.
+    /// Unit of its value: metres or radians (compliance and payload: see [`Unit`]).
     pub unit: Unit,
 }
 
@@ -264,11 +314,27 @@ impl Registry {
         for (axis, a) in XYZ.iter().enumerate() {
             push(ParamKind::Tool { axis }, format!("tool.{a}"), Unit::Metre);
         }
+        for (joint, j) in chain.joints.iter().enumerate() {
+            let unit = match j.motion {
+                Motion::Revolute => Unit::RadianPerNewtonMetre,
+                Motion::Prismatic => Unit::MetrePerNewton,
+            };
+            push(
+                ParamKind::Compliance { joint },
+                format!("{}.compliance", j.name),
+                unit,
+            );
+        }
+        push(
+            ParamKind::PayloadMass,
+            "payload.mass".to_string(),
+            Unit::Kilogram,
+        );
         debug_assert_eq!(params.len(), layout.len());
         Registry { layout, params }
     }
 
-    /// Number of slots: `7 n + 9` for `n` movable joints.
+    /// Number of slots: `8 n + 10` for `n` movable joints.
     pub fn len(&self) -> usize {
         self.params.len()
     }
@@ -303,6 +369,8 @@ impl Registry {
             ParamKind::BaseXyz { axis } => l.base_xyz() + axis,
             ParamKind::BaseRot { axis } => l.base_rot() + axis,
             ParamKind::Tool { axis } => l.tool() + axis,
+            ParamKind::Compliance { joint } => l.compliance(joint),
+            ParamKind::PayloadMass => l.payload_mass(),
         }
     }
 

@@ -4,10 +4,14 @@
 //! [`Kinematics::position_jacobian`]`/ σ_i` (kept columns). The position always comes
 //! from [`Kinematics::tool_position`], so residuals are bit-for-bit the same with and
 //! without the Jacobian (the solver compares costs from both kinds of pass).
+//!
+//! With a [`ComplianceModel`] ([`PointMeasurements::with_compliance`]) the position is
+//! the compliant one, `p(q_i − C τ(q_i; x); x)`, and the Jacobian
+//! [`ComplianceModel::position_jacobian`]'s (see [`crate::model::compliance`]).
 
 use super::{BlockJacobian, Measurements, ModelAt};
 use crate::data::PoseSet;
-use crate::model::{Chain, Kinematics};
+use crate::model::{Chain, ComplianceModel, Kinematics};
 use nalgebra::{DMatrixViewMut, DVectorViewMut, Matrix3xX};
 use std::cell::RefCell;
 
@@ -21,6 +25,7 @@ pub struct PointMeasurements<'a> {
     poses: &'a PoseSet,
     sigma: Vec<f64>,
     weight: f64,
+    compliance: Option<&'a ComplianceModel>,
 }
 
 impl<'a> PointMeasurements<'a> {
@@ -31,7 +36,48 @@ impl<'a> PointMeasurements<'a> {
             poses,
             sigma,
             weight: 1.0,
+            compliance: None,
         }
+    }
+
+    /// The same with the joints deflecting under gravity ([`crate::model::compliance`]).
+    pub fn with_compliance(mut self, model: Option<&'a ComplianceModel>) -> PointMeasurements<'a> {
+        self.compliance = model;
+        self
+    }
+
+    /// The compliance model, if any.
+    pub fn compliance(&self) -> Option<&'a ComplianceModel> {
+        self.compliance
+    }
+
+    /// [`PointMeasurements::position`] at the full parameter vector `params` (`kin` its
+    /// kinematics): the compliant position when there is a compliance model.
+    pub fn position_at(
+        &self,
+        kin: &Kinematics,
+        params: &[f64],
+        i: usize,
+        scale: f64,
+        jac: Option<(&[usize], DMatrixViewMut<'_, f64>)>,
+    ) -> [f64; 3] {
+        let Some(model) = self.compliance else {
+            return self.position(kin, i, scale, jac);
+        };
+        let q = self.poses.joints(i);
+        let Some((kept, mut j)) = jac else {
+            return model.tool_position(kin, params, q).into();
+        };
+        JAC.with(|s| {
+            let s = &mut *s.borrow_mut();
+            let p = model.position_jacobian(kin, params, q, s);
+            for (c, &idx) in kept.iter().enumerate() {
+                for k in 0..3 {
+                    j[(k, c)] = s[(k, idx)] * scale;
+                }
+            }
+            p.into()
+        })
     }
 
     /// The same, standing in the information matrix for `weight` times as many poses
@@ -113,7 +159,13 @@ impl Measurements for PointMeasurements<'_> {
         jac: Option<BlockJacobian<'_>>,
     ) {
         let w = 1.0 / self.sigma[block];
-        let p = self.position(model.kin, block, w, jac.map(|j| (j.kept, j.jac)));
+        let p = self.position_at(
+            model.kin,
+            model.params,
+            block,
+            w,
+            jac.map(|j| (j.kept, j.jac)),
+        );
         let z = &self.poses.measured[block];
         for k in 0..3 {
             r[k] = (p[k] - z[k]) * w;

@@ -41,8 +41,9 @@ impl MeasurementModel for PoseSteps<'_, '_> {
         jac: DMatrixViewMut<'_, f64>,
     ) {
         let kept = self.problem.kept();
-        let p = self.problem.with_kin(x.as_slice(), |kin, _| {
-            self.points.position(kin, step, 1.0, Some((kept, jac)))
+        let p = self.problem.with_kin(x.as_slice(), |kin, full| {
+            self.points
+                .position_at(kin, full, step, 1.0, Some((kept, jac)))
         });
         for k in 0..3 {
             h[k] = p[k];

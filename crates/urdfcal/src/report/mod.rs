@@ -17,10 +17,12 @@
 //!   [`expected_norm`]) averaged over the validation poses is the best mean error any
 //!   estimator can reach against the truth (against measurements, add σ² I).
 
+mod compliant_bound;
 mod errors;
 mod information;
 mod stats;
 
+pub use compliant_bound::compliant_estimation_bound;
 pub use errors::{ErrorSummary, PoseErrors};
 pub use information::{estimation_bound, Bound, Covariance, Information, BOUND_RANK_TOL};
 pub use stats::{expected_norm, noise_floor_mean, ErrorStats};

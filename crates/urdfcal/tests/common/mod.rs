@@ -476,8 +476,11 @@ pub fn naive_tip(urdf: &Urdf, base: &str, tip: &str, q: &[f64], params: &[f64]) 
 
 /// Naive tool point.
 pub fn naive_tool(urdf: &Urdf, base: &str, tip: &str, q: &[f64], params: &[f64]) -> Vector3<f64> {
-    let n = params.len();
-    let tool = Vector3::new(params[n - 3], params[n - 2], params[n - 1]);
+    let layout = Layout {
+        n_joints: movable_names(urdf, base, tip).len(),
+    };
+    let t = layout.tool();
+    let tool = Vector3::new(params[t], params[t + 1], params[t + 2]);
     (naive_tip(urdf, base, tip, q, params) * nalgebra::Point3::from(tool)).coords
 }
 

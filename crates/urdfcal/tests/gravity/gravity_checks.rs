@@ -158,8 +158,8 @@ fn fd_case(urdf: &Urdf, base: &str, tip: &str, seed: u64, perturb: bool) -> f64 
                 point: Some(Vector3::new(-0.04, 0.02, 0.2)),
             }),
         };
-        let n = params.len();
-        let tool = Vector3::new(params[n - 3], params[n - 2], params[n - 1]);
+        let t = chain.layout().tool();
+        let tool = Vector3::new(params[t], params[t + 1], params[t + 2]);
         let pl = payload.map(|p| (p.mass, p.point.unwrap_or(tool)));
         let q = random_q(&mut r, chain.dof(), 1.5);
         let mut tau = vec![0.0; chain.dof()];

@@ -13,7 +13,8 @@ fn baxter_left_arm_structure() {
         ["left_s0", "left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2"]
     );
     assert_eq!(chain.dof(), 7);
-    assert_eq!(chain.layout().len(), 58);
+    assert_eq!(chain.layout().len(), 66);
+    assert_eq!(chain.layout().geometric_len(), 58);
     assert_eq!(
         chain.fixed_joints(),
         ["torso_t0", "left_torso_arm_mount", "left_hand_joint"]

@@ -149,7 +149,8 @@ fn embedded_baxter_chains() {
         chain.fixed_joints(),
         ["torso_t0", "left_torso_arm_mount", "left_hand_joint"]
     );
-    assert_eq!(chain.layout().len(), 58);
+    assert_eq!(chain.layout().len(), 66);
+    assert_eq!(chain.layout().geometric_len(), 58);
     // Same numbers as the hand-built copy.
     let by_hand = Chain::new(&baxter_by_hand(), "base", "left_hand_link").unwrap();
     for (a, b) in chain.joints().iter().zip(by_hand.joints()) {

@@ -7,7 +7,7 @@ use urdfcal::params::{Group, ParamKind, Registry, Unit};
 fn baxter_registry_names_and_slots() {
     let chain = Chain::new(&baxter_by_hand(), "base", "left_hand_link").unwrap();
     let reg = Registry::new(&chain);
-    assert_eq!(reg.len(), 58);
+    assert_eq!(reg.len(), 66);
     let names = reg.names();
     assert_eq!(
         &names[..7],
@@ -22,12 +22,14 @@ fn baxter_registry_names_and_slots() {
         ]
     );
     assert_eq!(
-        &names[49..],
+        &names[49..58],
         [
             "base.x", "base.y", "base.z", "base.rx", "base.ry", "base.rz", "tool.x", "tool.y",
             "tool.z",
         ]
     );
+    assert_eq!(names[58], "left_s0.compliance");
+    assert_eq!(names[65], "payload.mass");
     let l = chain.layout();
     assert_eq!(reg.index_of("left_e1.dphi.z"), Some(l.dphi(3) + 2));
     assert_eq!(reg.index_of("left_w2.offset"), Some(l.offset(6)));
@@ -42,6 +44,8 @@ fn baxter_registry_names_and_slots() {
             ParamKind::Dphi { .. } | ParamKind::Offset { .. } | ParamKind::BaseRot { .. } => {
                 Unit::Radian
             }
+            ParamKind::Compliance { .. } => Unit::RadianPerNewtonMetre,
+            ParamKind::PayloadMass => Unit::Kilogram,
             _ => Unit::Metre,
         };
         assert_eq!(p.unit, expected_unit, "{}", p.name);

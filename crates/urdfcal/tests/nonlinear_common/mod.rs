@@ -121,6 +121,8 @@ pub fn perturbed(
         let d = match reg.params[i].unit {
             Unit::Metre => dt,
             Unit::Radian => dr,
+            // Compliances and the payload mass (after the geometry): left alone.
+            _ => continue,
         };
         p[i] += rng.random_range(-d..d);
     }
