@@ -188,6 +188,13 @@ fn catalogue_fk() {
 }
 
 #[test]
+fn catalogue_compliance() {
+    let f = fixture::build(false);
+    run_table(f.path(), cases::calibrate_compliance());
+    run_table(f.path(), cases::apply_compliance());
+}
+
+#[test]
 fn catalogue_apply() {
     let f = fixture::build(false);
     run_table(f.path(), cases::apply());

@@ -8,6 +8,7 @@
 //! | `--robust`, `--max-iterations`, `--no-axis-priors` | lm             |
 //! | `--ekf-preset`, `--ekf-passes`            | ekf                     |
 //! | `--plane-fit`                             | axis, axis+kf, lm       |
+//! | `--gravity`, `--payload`                  | lm, ekf                 |
 //!
 //! An option counts as given when its value differs from the default (clap does not
 //! say whether a default was typed out).
@@ -23,7 +24,7 @@ impl EstimateArgs {
     pub fn check_applies(&self, method: Method) -> CliResult {
         use Method::*;
         let m = &self.model;
-        let given: [(&str, bool, &[Method]); 15] = [
+        let given: [(&str, bool, &[Method]); 17] = [
             (
                 "--kf-preset",
                 self.kf_preset != KfPreset::Statistical,
@@ -47,6 +48,8 @@ impl EstimateArgs {
             ("--free", m.free.is_some(), &[Lm, Ekf]),
             ("--prior", m.prior.is_some(), &[Lm, Ekf]),
             ("--select", m.select.is_some(), &[Lm, Ekf]),
+            ("--gravity", self.compliance.gravity.is_some(), &[Lm, Ekf]),
+            ("--payload", self.compliance.payload.is_some(), &[Lm, Ekf]),
         ];
         let plane = (
             "--plane-fit",

@@ -50,8 +50,9 @@ pub struct EstimateArgs {
     #[arg(long, default_value = "tls", value_parser = choices(&PlaneMethod::ALL, PlaneMethod::as_str, PlaneMethod::description))]
     pub plane_fit: PlaneMethod,
     /// lm, ekf: parameter groups to estimate (positions, orientations, offsets, base,
-    /// tool). Default: positions,orientations,tool; `calibrate` adds base when the
-    /// measurements look like another frame than the base link.
+    /// tool, compliance, payload). Default: positions,orientations,tool; `calibrate` adds
+    /// base when the measurements look like another frame than the base link.
+    /// `compliance`: each joint's deflection under gravity (from the URDF's masses).
     #[arg(long, value_name = "GROUPS")]
     pub params: Option<String>,
     /// lm: robust loss on each pose's residual in σ, `huber:K` or `cauchy:K` (e.g. huber:2).
@@ -72,6 +73,9 @@ pub struct EstimateArgs {
     /// lm, ekf: model selection (--keep-weak, --fix, --free, --prior, --select).
     #[command(flatten)]
     pub model: Box<crate::cmd::model_print::ModelArgs>,
+    /// lm, ekf: gravity and payload of the compliance model.
+    #[command(flatten)]
+    pub compliance: Box<crate::cmd::compliance::ComplianceArgs>,
 }
 
 impl EstimateArgs {
@@ -200,6 +204,18 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> CliResult {
+    // compliance.json next to the URDF, when the fit may estimate compliances.
+    let wants_compliance = a
+        .est
+        .params
+        .as_deref()
+        .is_some_and(|p| p.to_ascii_lowercase().contains("compliance"));
+    let compliance_out = a
+        .est
+        .compliance
+        .compliance_out
+        .clone()
+        .or_else(|| wants_compliance.then(|| crate::cmd::compliance::compliance_path(&a.out)));
     let files = Files::new()
         .input("--urdf", a.robot.urdf.as_deref())
         .input("--poses", a.poses.as_deref())
@@ -208,6 +224,7 @@ pub fn run(a: Args) -> CliResult {
         .output("--out", Some(&a.out))
         .output("--report", a.report.as_deref())
         .output("--markdown", a.markdown.as_deref())
+        .output("--compliance-out", compliance_out.as_deref())
         .output("--xacro-properties", a.forms.xacro_properties.as_deref())
         .output("--yaml", a.forms.yaml.as_deref())
         .in_place("--out", "--urdf", a.in_place)
@@ -259,7 +276,10 @@ pub fn run(a: Args) -> CliResult {
         .as_ref()
         .map(|p| read_poses(p, "--validate", chain, &read))
         .transpose()?;
-    let nominal = chain.nominal_params(a.tool.point());
+    let mut nominal = chain.nominal_params(a.tool.point());
+    a.est
+        .compliance
+        .apply(&r.urdf, chain, &mut opts, &mut nominal)?;
     let frame = poses
         .as_ref()
         .and_then(|p| check_frame(chain, &nominal, p, opts.sigma_m));
@@ -323,6 +343,17 @@ pub fn run(a: Args) -> CliResult {
                 in_place: false,
             });
         }
+        let compliance_json = report
+            .compliance
+            .as_ref()
+            .map(|c| serde_json::to_string_pretty(c).expect("compliance serialises"));
+        if let (Some(p), Some(text)) = (&compliance_out, &compliance_json) {
+            outputs.push(Output {
+                path: p,
+                bytes: text.as_bytes(),
+                in_place: false,
+            });
+        }
         let md = a
             .markdown
             .as_ref()
@@ -357,6 +388,9 @@ pub fn run(a: Args) -> CliResult {
         println!("{json}");
     } else {
         print_summary(chain, &cal, &report);
+        if let Some(c) = &report.compliance {
+            crate::cmd::compliance::print_compliance(c);
+        }
         crate::cmd::model_print::print_model(&report);
         if writes {
             eprintln!(
@@ -364,6 +398,12 @@ pub fn run(a: Args) -> CliResult {
                 a.out.display(),
                 edits.len()
             );
+            if let (Some(p), Some(_)) = (&compliance_out, &report.compliance) {
+                eprintln!(
+                    "wrote {} (joint compliances: not a URDF element)",
+                    p.display()
+                );
+            }
         }
     }
     if refused {
@@ -568,6 +608,9 @@ pub fn print_summary(chain: &Chain, cal: &Calibration, rep: &CalibrationReport) 
             let unit = match p.unit {
                 Unit::Radian => "mrad",
                 Unit::Metre => "mm",
+                Unit::RadianPerNewtonMetre => "mrad/(N m)",
+                Unit::MetrePerNewton => "mm/N",
+                Unit::Kilogram => "g",
             };
             t.row([
                 p.name.clone(),

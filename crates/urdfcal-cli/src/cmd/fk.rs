@@ -20,20 +20,25 @@ pub struct Args {
     /// frame), qx,qy,qz,qw (tip frame orientation, w >= 0).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    compliance: crate::cmd::compliance::ApplyComplianceArgs,
 }
 
 pub fn run(a: Args) -> CliResult {
     Files::new()
         .input("--urdf", a.robot.urdf.as_deref())
         .input("--joints", Some(&a.joints))
+        .input("--compliance", a.compliance.compliance.as_deref())
         .output("--out", a.out.as_deref())
         .check()?;
     let r = a.robot.load()?;
     let read = a.input.options(Some(&r.chain))?;
     let set = read_joints(&a.joints, "--joints", &r.chain, &read)?;
-    let kin = r
-        .chain
-        .kinematics(r.chain.nominal_params(a.tool.point()).as_slice());
+    let mut params = r.chain.nominal_params(a.tool.point());
+    // With --compliance: the joint vectors as the joints stand under gravity.
+    let set =
+        crate::cmd::compliance::deflect(&a.compliance, None, &r.urdf, &r.chain, &mut params, set)?;
+    let kin = r.chain.kinematics(params.as_slice());
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(["x", "y", "z", "qx", "qy", "qz", "qw"])
         .map_err(anyhow::Error::from)?;

@@ -132,6 +132,7 @@ pub fn run(a: Args) -> CliResult {
         let shown = match p.unit {
             urdfcal::params::Unit::Metre => format!("{:.3} mm", v * 1e3),
             urdfcal::params::Unit::Radian => format!("{:.4} deg", v.to_degrees()),
+            u => format!("{v} {}", u.symbol()),
         };
         t.row([
             i.to_string(),

@@ -37,7 +37,7 @@ pub struct Args {
 }
 
 /// `KG` or `KG@X,Y,Z`.
-fn parse_payload(s: &str) -> Result<(f64, Option<[f64; 3]>), String> {
+pub(crate) fn parse_payload(s: &str) -> Result<(f64, Option<[f64; 3]>), String> {
     let (kg, at) = match s.split_once('@') {
         Some((kg, at)) => (kg, Some(at)),
         None => (s, None),

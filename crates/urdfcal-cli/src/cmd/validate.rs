@@ -32,6 +32,9 @@ pub struct Args {
     /// Use a --report made for another URDF or chain (by its fingerprints) anyway.
     #[arg(long)]
     force: bool,
+    /// (default: the --report's compliances, when it has them)
+    #[command(flatten)]
+    compliance: crate::cmd::compliance::ApplyComplianceArgs,
 }
 
 /// Reads a `calibrate` report (a UTF-8 byte-order mark is skipped).
@@ -59,12 +62,14 @@ pub fn run(a: Args) -> CliResult {
     Files::new()
         .input("--urdf", a.robot.urdf.as_deref())
         .input("--report", a.report.as_deref())
+        .input("--compliance", a.compliance.compliance.as_deref())
         .input("--poses", Some(&a.poses))
         .output("--out", a.out.as_deref())
         .check()?;
     let r = a.robot.load()?;
     let chain = &r.chain;
     let mut params = chain.nominal_params(a.tool.point());
+    let mut report_compliance = None;
     if let Some(rep) = &a.report {
         if a.tool.tool.is_some() {
             return Err(CliError::input(
@@ -74,9 +79,18 @@ pub fn run(a: Args) -> CliResult {
         let report = read_report(rep)?;
         check_report(&report, rep, &r, a.force)?;
         params = report.frames_on(chain);
+        report_compliance = report.compliance.clone();
     }
     let read = a.input.options(Some(chain))?;
     let poses = read_poses(&a.poses, "--poses", chain, &read)?;
+    let poses = crate::cmd::compliance::deflect(
+        &a.compliance,
+        report_compliance.as_ref().zip(a.report.as_deref()),
+        &r.urdf,
+        chain,
+        &mut params,
+        poses,
+    )?;
     let kin = chain.kinematics(params.as_slice());
     let errs = PoseErrors::of(&kin, &poses);
     let sum = errs.summary();

@@ -304,6 +304,93 @@ pub fn calibrate() -> Vec<Case> {
     v
 }
 
+/// Joint compliance (`--params ...,compliance`, `--payload`, `--gravity`,
+/// `--compliance-out`) given wrong.
+pub fn calibrate_compliance() -> Vec<Case> {
+    let c = "calibrate {R} --poses identify.csv --out o.urdf";
+    let cp = "calibrate {R} --poses identify.csv --out o.urdf --params positions,compliance";
+    vec![
+        case(
+            "the compliance group with kf",
+            &format!("{c} --method kf --params positions,compliance"),
+            2,
+            &["--params", "--method kf", "lm, ekf"],
+        ),
+        case(
+            "--payload with kf",
+            &format!("{c} --method kf --payload 2"),
+            2,
+            &["--payload", "--method kf", "lm, ekf"],
+        ),
+        case(
+            "a negative payload",
+            &format!("{cp} --payload=-1"),
+            2,
+            &["--payload", "not a mass in kg"],
+        ),
+        case(
+            "an absurd payload",
+            &format!("{cp} --payload 5000"),
+            2,
+            &["5000 kg", "not a plausible payload", "kilograms"],
+        ),
+        case(
+            "a payload without the compliance group",
+            &format!("{c} --payload 2"),
+            2,
+            &["--payload", "compliance", "--params"],
+        ),
+        case(
+            "the payload group without compliance",
+            &format!("{c} --params positions,payload"),
+            2,
+            &["'payload' needs 'compliance'"],
+        ),
+        case(
+            "zero gravity",
+            &format!("{cp} --gravity 0,0,0"),
+            2,
+            &["--gravity", "plausible gravity"],
+        ),
+        case(
+            "--compliance-out over --poses",
+            &format!("{cp} --compliance-out identify.csv"),
+            2,
+            &["--compliance-out", "--poses"],
+        ),
+        case(
+            "a misspelt group",
+            &format!("{c} --params positions,complaince"),
+            2,
+            &["complaince", "compliance, payload"],
+        ),
+    ]
+}
+
+/// `--compliance FILE` of fk and validate given a file without compliances.
+pub fn apply_compliance() -> Vec<Case> {
+    vec![
+        case(
+            "validate --compliance with a report without compliances",
+            "validate {R} --poses validate.csv --compliance r.json",
+            2,
+            &["r.json", "no compliances"],
+        ),
+        case(
+            "fk --compliance with a CSV",
+            "fk {R} --joints joints.csv --compliance joints.csv",
+            2,
+            &["joints.csv"],
+        ),
+        case(
+            "fk --compliance over --out",
+            "fk {R} --joints joints.csv --compliance r.json --out r.json",
+            2,
+            &["--out", "--compliance"],
+        ),
+    ]
+}
+
 pub fn validate() -> Vec<Case> {
     let v = "validate {R} --poses validate.csv";
     let rv = "validate --urdf nominal.urdf --tip left_wrist --poses validate.csv --report";
