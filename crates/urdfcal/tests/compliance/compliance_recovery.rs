@@ -336,3 +336,23 @@ fn linear_methods_refuse_the_compliance_group() {
     let e = calibrate(&s.chain, &s.nominal, Some(&poses), None, &o).unwrap_err();
     assert!(e.to_string().contains("masses"), "{e}");
 }
+
+/// Data whose joint columns hold the link side (after the spring: the encoder already
+/// sees the deflection) look rigid: the compliances then come out as 0.
+#[test]
+fn link_side_angles_give_zero_compliance() {
+    let s = baxter(0.0, 7);
+    let layout = s.chain.layout();
+    let mut rigid = s.truth.clone();
+    for j in 0..s.chain.dof() {
+        rigid[layout.compliance(j)] = 0.0;
+    }
+    // Link-side readings q' = q − Cτ(q) with the true points: FK(q') exactly.
+    let poses = compliant_poses(&s.urdf, &s.chain, &rigid, None, 80, 0.0, 11);
+    let cal = fit(&s, &poses, &options(&s, Method::Lm, &GEOMETRY_AND_COMPLIANCE, 1e-4));
+    let worst = (0..s.chain.dof())
+        .map(|j| cal.params[layout.compliance(j)].abs())
+        .fold(0.0, f64::max);
+    println!("link-side data: largest fitted compliance {worst:.2e} rad/(N m)");
+    assert!(worst < 1e-12);
+}
