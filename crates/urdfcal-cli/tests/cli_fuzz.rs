@@ -1,7 +1,7 @@
 //! The readers through the real `urdfcal` binary: mutated corpus files (the mutations
 //! of the library's fuzzer, `crates/urdfcal/tests/fuzz/mutate.rs`) given to `apply
-//! --corrections`, `validate --report`, `validate --poses`, `axes --sweeps` and
-//! `info --urdf`. Each run must exit 0 or 2 (never 1 or a panic's 101), print no panic,
+//! --corrections`, `validate --report`, `validate --poses`, `axes --sweeps`,
+//! `info --urdf` and `fk --compliance`. Each run must exit 0 or 2 (never 1 or a panic's 101), print no panic,
 //! finish within 10 s, and leave its input file byte-identical.
 //!
 //! A process per input is slow (tens per second), so this is a smoke test over the
@@ -197,4 +197,13 @@ fn cli_fuzz_axes_sweeps() {
 #[test]
 fn cli_fuzz_info_urdf() {
     fuzz_command_with("urdf", "urdf", &["info", "--urdf", "{}"], Some(absurd_urdf));
+}
+
+#[test]
+fn cli_fuzz_fk_compliance() {
+    fuzz_command(
+        "compliance",
+        "json",
+        &["fk", "--joints", "{poses}", "--compliance", "{}"],
+    );
 }

@@ -50,6 +50,11 @@ fn fuzz_report() {
     engine::run(&targets::REPORT);
 }
 
+#[test]
+fn fuzz_compliance() {
+    engine::run(&targets::COMPLIANCE);
+}
+
 /// Every corpus file is a valid input that its reader accepts: the fuzzer starts from
 /// real files, not from noise.
 #[test]
@@ -60,6 +65,7 @@ fn corpus_files_are_accepted() {
         &targets::SWEEPS,
         &targets::CORRECTIONS,
         &targets::REPORT,
+        &targets::COMPLIANCE,
     ] {
         for (name, bytes) in corpus(t.name) {
             let v = (t.check)(&bytes);
@@ -95,6 +101,11 @@ fn replay_corrections() {
 #[test]
 fn replay_report() {
     engine::replay(&targets::REPORT);
+}
+
+#[test]
+fn replay_compliance() {
+    engine::replay(&targets::COMPLIANCE);
 }
 
 /// The sweeps corpus reaches the axis fit (the consumer the sweeps target runs), not

@@ -28,6 +28,15 @@ use crate::params::{Group, ParamKind, Registry, Selection, Unit};
 /// The `format` of a [`ComplianceFile`].
 pub const COMPLIANCE_FORMAT: &str = "urdfcal-compliance/1";
 
+/// Largest payload mass [`ComplianceFile::apply`] accepts (kg).
+pub const MAX_PAYLOAD_KG: f64 = 1000.0;
+
+/// Largest payload-point coordinate [`ComplianceFile::apply`] accepts (m).
+pub const MAX_POINT_M: f64 = 100.0;
+
+/// Largest gravity [`ComplianceFile::apply`] accepts (m/s²).
+pub const MAX_GRAVITY: f64 = 100.0;
+
 /// The compliance model of a fit over `candidates` from `nominal`, if it needs one.
 pub(super) fn model_in_use<'a>(
     chain: &Chain,
@@ -211,7 +220,9 @@ impl ComplianceFile {
         })
     }
 
-    /// Checks the file fits `chain` (format, ends, joints, finite values) and writes
+    /// Checks the file fits `chain` (format, ends, joints, plausible values: |c| < 1,
+    /// payload within [`MAX_PAYLOAD_KG`] and [`MAX_POINT_M`], gravity within
+    /// [`MAX_GRAVITY`]) and writes
     /// its compliances and payload mass into `params`. The message names what does
     /// not fit.
     pub fn apply(&self, chain: &Chain, params: &mut Params) -> Result<(), String> {
@@ -249,8 +260,24 @@ impl ComplianceFile {
             params[layout.compliance(j)] = jc.compliance;
         }
         let m = self.payload.mass_kg;
-        if !(m.is_finite() && m >= 0.0) {
-            return Err(format!("payload mass {m} kg: must be finite and >= 0"));
+        if !(m.is_finite() && (0.0..=MAX_PAYLOAD_KG).contains(&m)) {
+            return Err(format!(
+                "payload mass {m} kg: must be finite, >= 0 and at most {MAX_PAYLOAD_KG} kg"
+            ));
+        }
+        if let Some(p) = self.payload.point {
+            if !p.iter().all(|x| x.is_finite() && x.abs() <= MAX_POINT_M) {
+                return Err(format!(
+                    "payload point {p:?}: each coordinate must be finite and within {MAX_POINT_M} m"
+                ));
+            }
+        }
+        let g = self.gravity_vector();
+        if !(g.iter().all(|x| x.is_finite()) && g.norm() > 0.0 && g.norm() <= MAX_GRAVITY) {
+            return Err(format!(
+                "gravity {:?} m/s²: not a plausible gravity (|g| in (0, {MAX_GRAVITY}])",
+                self.gravity
+            ));
         }
         params[layout.payload_mass()] = m;
         Ok(())

@@ -349,7 +349,11 @@ fn link_side_angles_give_zero_compliance() {
     }
     // Link-side readings q' = q − Cτ(q) with the true points: FK(q') exactly.
     let poses = compliant_poses(&s.urdf, &s.chain, &rigid, None, 80, 0.0, 11);
-    let cal = fit(&s, &poses, &options(&s, Method::Lm, &GEOMETRY_AND_COMPLIANCE, 1e-4));
+    let cal = fit(
+        &s,
+        &poses,
+        &options(&s, Method::Lm, &GEOMETRY_AND_COMPLIANCE, 1e-4),
+    );
     let worst = (0..s.chain.dof())
         .map(|j| cal.params[layout.compliance(j)].abs())
         .fold(0.0, f64::max);

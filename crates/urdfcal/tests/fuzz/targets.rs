@@ -786,3 +786,48 @@ fn check_report(input: &[u8]) -> Checked {
     }
     Ok(verdict)
 }
+
+// --------------------------------------------------------------------------- compliance
+
+/// `compliance.json` (`fk --compliance`, `validate --compliance`): what
+/// `ComplianceFile::apply` accepts on the chain it names gives a finite compliant tool
+/// point.
+pub const COMPLIANCE: Target = Target {
+    name: "compliance",
+    check: check_compliance,
+    generate: None,
+    dictionary: JSON_DICTIONARY,
+};
+
+fn check_compliance(input: &[u8]) -> Checked {
+    use urdfcal::calibrate::compliance::ComplianceFile;
+    use urdfcal::model::ComplianceModel;
+    let Ok(text) = std::str::from_utf8(input) else {
+        return Ok(Verdict::Rejected);
+    };
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let Ok(c) = serde_json::from_str::<ComplianceFile>(text) else {
+        return Ok(Verdict::Rejected);
+    };
+    let json = serde_json::to_string(&c).map_err(|e| format!("does not serialise: {e}"))?;
+    let back: ComplianceFile =
+        serde_json::from_str(&json).map_err(|e| format!("does not round-trip: {e}"))?;
+    if back != c {
+        return Err("compliance round trip differs (a non-finite number?)".into());
+    }
+    let (u, chain) = baxter();
+    let mut p = chain.nominal_params(Vector3::new(0.0, 0.0, 0.1));
+    if c.apply(chain, &mut p).is_err() {
+        return Ok(Verdict::Rejected);
+    }
+    let m = ComplianceModel::new(u, chain, c.gravity_vector(), c.payload_point())
+        .map_err(|e| format!("apply accepted what the model refuses: {e}"))?;
+    let kin = chain.kinematics(p.as_slice());
+    let t = m.tool_position(&kin, p.as_slice(), &vec![0.5; chain.dof()]);
+    if !finite3(&t) {
+        return Err(format!(
+            "compliant FK of an accepted file not finite: {t:?}"
+        ));
+    }
+    Ok(Verdict::Accepted)
+}
