@@ -12,7 +12,9 @@ fn info_embedded_baxter_text() {
         out.contains("chain base -> left_hand_link: 7 movable joints"),
         "{out}"
     );
-    assert!(out.contains("\n58 parameters:\n"), "{out}");
+    assert!(out.contains("\n66 parameters:\n"), "{out}");
+    assert!(out.contains("left_s1.compliance"), "{out}");
+    assert!(out.contains("payload.mass"), "{out}");
     // The link tree shows both arms and the joint leading to each link.
     assert!(out.contains("\nlink tree:\nbase\n"), "{out}");
     assert!(
@@ -42,12 +44,16 @@ fn info_embedded_baxter_text() {
     }
     assert!(out.contains("[-1.7017, 1.7017]"), "left_s0 limits\n{out}");
     assert!(out.contains("[-0.0500, 2.6180]"), "left_e1 limits\n{out}");
-    // Parameter table: 58 numbered rows, in mm and deg.
+    // Parameter table: 66 numbered rows, in mm and deg (the compliances in SI).
     assert!(
-        out.contains(" 0  left_s0.origin.x  positions     55.695 mm"),
+        out.contains(" 0  left_s0.origin.x    positions     55.695 mm"),
         "{out}"
     );
     assert!(out.contains("57  tool.z"), "{out}");
+    assert!(
+        out.contains("59  left_s1.compliance  compliance    0 rad/(N m)"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -88,14 +94,18 @@ fn info_embedded_baxter_json() {
     assert_eq!(joints[0]["parent"], "left_arm_mount");
     assert_eq!(joints[0]["child"], "left_upper_shoulder");
 
-    // 7 per joint (origin xyz, dphi xyz, offset) + base (6) + tool (3).
+    // 7 per joint (origin xyz, dphi xyz, offset) + base (6) + tool (3), then one
+    // compliance per joint and the payload mass.
     let params = v["parameters"].as_array().unwrap();
-    assert_eq!(params.len(), 58);
+    assert_eq!(params.len(), 66);
+    assert_eq!(params[58]["name"], "left_s0.compliance");
+    assert_eq!(params[58]["group"], "compliance");
+    assert_eq!(params[65]["name"], "payload.mass");
     let pnames: Vec<&str> = params.iter().map(|p| p["name"].as_str().unwrap()).collect();
     let mut unique = pnames.clone();
     unique.sort_unstable();
     unique.dedup();
-    assert_eq!(unique.len(), 58, "parameter names are unique");
+    assert_eq!(unique.len(), 66, "parameter names are unique");
     for (k, name) in BAXTER_LEFT.iter().enumerate() {
         let (xyz, _) = urdf_origin(&urdf, name);
         for (c, axis) in ["x", "y", "z"].iter().enumerate() {
@@ -137,7 +147,7 @@ fn info_tool_sets_the_tool_parameters() {
         .assert()
         .success();
     let v = json_of(&a);
-    let nominal: Vec<f64> = v["parameters"].as_array().unwrap()[55..]
+    let nominal: Vec<f64> = v["parameters"].as_array().unwrap()[55..58]
         .iter()
         .map(|p| p["nominal"].as_f64().unwrap())
         .collect();
@@ -187,7 +197,7 @@ fn info_test_robot() {
             ("j6", "revolute"),
         ]
     );
-    assert_eq!(v["parameters"].as_array().unwrap().len(), 6 * 7 + 9);
+    assert_eq!(v["parameters"].as_array().unwrap().len(), 6 * 8 + 10);
     let src = text(&urdf);
     for j in joints {
         let name = j["name"].as_str().unwrap();
@@ -220,7 +230,7 @@ fn info_test_robot() {
         .success();
     let out = stdout_of(&a);
     assert!(out.contains("chain world -> tool_link: 6 movable joints, 6 fixed joints"));
-    assert!(out.contains("\n51 parameters:\n"));
+    assert!(out.contains("\n58 parameters:\n"));
     let j4 = out.lines().find(|l| l.starts_with("j4 ")).unwrap();
     assert!(
         j4.contains("continuous") && j4.trim_end().ends_with("none"),
