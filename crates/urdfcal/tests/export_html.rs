@@ -140,6 +140,7 @@ fn a_calibration_page_has_the_verdict_the_charts_and_the_report_numbers() {
             match p.unit {
                 urdfcal::params::Unit::Metre => "mm",
                 urdfcal::params::Unit::Radian => "mrad",
+                other => panic!("{}: a geometric fit estimated a {other:?}", p.name),
             }
         );
         let at = html.find(&row).unwrap_or_else(|| panic!("no row {row}"));

@@ -21,12 +21,15 @@ pub struct Args {
     /// (`--tool A=X,Y,Z --tool B=X,Y,Z`) x_A,y_A,z_A,x_B,... instead of x,y,z.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    compliance: crate::cmd::compliance::ApplyComplianceArgs,
 }
 
 pub fn run(a: Args) -> CliResult {
     Files::new()
         .input("--urdf", a.robot.urdf.as_deref())
         .input("--joints", Some(&a.joints))
+        .input("--compliance", a.compliance.compliance.as_deref())
         .output("--out", a.out.as_deref())
         .check()?;
     let r = a.robot.load()?;
@@ -35,7 +38,7 @@ pub fn run(a: Args) -> CliResult {
     // Named tool points (`--tool A=X,Y,Z --tool B=...`, several targets): the columns
     // x_A,y_A,z_A,x_B,... instead of x,y,z, in the order given.
     let names: Vec<String> = a.tool.tool.iter().filter_map(|t| t.name.clone()).collect();
-    let (chain, params) = if names.is_empty() {
+    let (chain, mut params) = if names.is_empty() {
         let c = r.chain.clone();
         let p = c.nominal_params(a.tool.single()?);
         (c, p)
@@ -44,6 +47,9 @@ pub fn run(a: Args) -> CliResult {
         let p = c.nominal_params_targets(&a.tool.for_targets(&names)?);
         (c, p)
     };
+    // With --compliance: the joint vectors as the joints stand under gravity.
+    let set =
+        crate::cmd::compliance::deflect(&a.compliance, None, &r.urdf, &chain, &mut params, set)?;
     let kin = chain.kinematics(params.as_slice());
     let mut header: Vec<String> = if names.is_empty() {
         vec!["x".into(), "y".into(), "z".into()]

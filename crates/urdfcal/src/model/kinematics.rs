@@ -45,6 +45,7 @@ use nalgebra::{
 };
 
 use super::chain::{Chain, Motion};
+use super::layout::Layout;
 use super::{so3, trig};
 
 /// What the per-pose product needs for one movable joint (turned frames, see above).
@@ -204,6 +205,14 @@ impl Kinematics {
             base_jl: so3::left_jacobian(&br),
             links,
             n_params: layout.len(),
+        }
+    }
+
+    /// The layout of the parameter vector these kinematics were built from.
+    pub fn layout(&self) -> Layout {
+        Layout {
+            n_joints: self.dof(),
+            extra_tools: self.targets_in_last.len().saturating_sub(1),
         }
     }
 

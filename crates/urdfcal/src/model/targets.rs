@@ -21,7 +21,7 @@
 //! use nalgebra::Vector3;
 //! use urdfcal::model::Chain;
 //! let chain = Chain::baxter_left_arm().with_targets(&["A".into(), "B".into()]);
-//! assert_eq!(chain.layout().len(), 7 * 7 + 9 + 3);
+//! assert_eq!(chain.layout().len(), 7 * 7 + 9 + 3 + 8);
 //! let tools = [Vector3::new(0.0, 0.0, 0.1), Vector3::new(0.05, 0.0, 0.1)];
 //! let p = chain.nominal_params_targets(&tools);
 //! assert_eq!(p.target_tool(1), tools[1]);

@@ -10,9 +10,14 @@
 //! the block has 6 rows: the position's 3 and the orientation residual of
 //! [`super::orientation`] over `sigma_rot`.
 
+//!
+//! With a [`ComplianceModel`] ([`PointMeasurements::with_compliance`]) the position is
+//! the compliant one, `p(q_i − C τ(q_i; x); x)`, and the Jacobian
+//! [`ComplianceModel::position_jacobian`]'s (see [`crate::model::compliance`]).
+
 use super::{BlockJacobian, Measurements, ModelAt};
 use crate::data::PoseSet;
-use crate::model::{Chain, Kinematics};
+use crate::model::{Chain, ComplianceModel, Kinematics};
 use nalgebra::{DMatrixViewMut, DVectorViewMut, Matrix3xX, Matrix6xX};
 use std::cell::RefCell;
 
@@ -27,6 +32,7 @@ pub struct PointMeasurements<'a> {
     poses: &'a PoseSet,
     sigma: Vec<f64>,
     weight: f64,
+    compliance: Option<&'a ComplianceModel>,
 }
 
 impl<'a> PointMeasurements<'a> {
@@ -37,7 +43,48 @@ impl<'a> PointMeasurements<'a> {
             poses,
             sigma,
             weight: 1.0,
+            compliance: None,
         }
+    }
+
+    /// The same with the joints deflecting under gravity ([`crate::model::compliance`]).
+    pub fn with_compliance(mut self, model: Option<&'a ComplianceModel>) -> PointMeasurements<'a> {
+        self.compliance = model;
+        self
+    }
+
+    /// The compliance model, if any.
+    pub fn compliance(&self) -> Option<&'a ComplianceModel> {
+        self.compliance
+    }
+
+    /// [`PointMeasurements::position`] at the full parameter vector `params` (`kin` its
+    /// kinematics): the compliant position when there is a compliance model.
+    pub fn position_at(
+        &self,
+        kin: &Kinematics,
+        params: &[f64],
+        i: usize,
+        scale: f64,
+        jac: Option<(&[usize], DMatrixViewMut<'_, f64>)>,
+    ) -> [f64; 3] {
+        let Some(model) = self.compliance else {
+            return self.position(kin, i, scale, jac);
+        };
+        let q = self.poses.joints(i);
+        let Some((kept, mut j)) = jac else {
+            return model.tool_position(kin, params, q).into();
+        };
+        JAC.with(|s| {
+            let s = &mut *s.borrow_mut();
+            let p = model.position_jacobian(kin, params, q, s);
+            for (c, &idx) in kept.iter().enumerate() {
+                for k in 0..3 {
+                    j[(k, c)] = s[(k, idx)] * scale;
+                }
+            }
+            p.into()
+        })
     }
 
     /// The same, standing in the information matrix for `weight` times as many poses
@@ -155,6 +202,12 @@ impl Measurements for PointMeasurements<'_> {
                 p.file
             ));
         }
+        if self.compliance.is_some() && (chain.targets().len() > 1 || p.orientations().is_some()) {
+            return Err(format!(
+                "{}: joint compliance is modelled for one measured point per pose; several targets or measured orientations with the compliance group are not supported yet",
+                p.file
+            ));
+        }
         if p.targets() != chain.targets() {
             return Err(format!(
                 "{}: the poses' targets ({}) are not the chain's ({})",
@@ -183,7 +236,13 @@ impl Measurements for PointMeasurements<'_> {
             }
             return;
         }
-        let p = self.position(model.kin, block, w, jac.map(|j| (j.kept, j.jac)));
+        let p = self.position_at(
+            model.kin,
+            model.params,
+            block,
+            w,
+            jac.map(|j| (j.kept, j.jac)),
+        );
         let z = &self.poses.measured[block];
         for k in 0..3 {
             r[k] = (p[k] - z[k]) * w;

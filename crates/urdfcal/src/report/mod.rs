@@ -17,12 +17,14 @@
 //!   [`expected_norm`]) averaged over the validation poses is the best mean error any
 //!   estimator can reach against the truth (against measurements, add σ² I).
 
+mod compliant_bound;
 mod errors;
 pub mod full_model;
 mod information;
 mod stats;
 mod targets;
 
+pub use compliant_bound::compliant_estimation_bound;
 pub use errors::{ErrorSummary, PoseErrors};
 pub use full_model::{full_model_bound, JointSide};
 pub use information::{estimation_bound, Bound, Covariance, Information, BOUND_RANK_TOL};

@@ -1,21 +1,13 @@
 //! The HTML report of one calibration (`calibrate --html`).
 
 use super::evidence::{norms_mm, Evidence};
-use super::page::{milli, Page, Tone};
+use super::page::{milli, scaled, unit_display, Page, Tone};
 use crate::calibrate::report::{CalibrationReport, SweepSummary};
 use crate::export::markdown::{verdict_line, warnings};
-use crate::params::Unit;
 use crate::report::ErrorStats;
 use urdfcal_plot::{
     BoxChart, BoxStyle, LineChart, PoseErrorChart, RefLine, Series, SmallMultiples, Summary,
 };
-
-fn unit_label(u: Unit) -> &'static str {
-    match u {
-        Unit::Metre => "mm",
-        Unit::Radian => "mrad",
-    }
-}
 
 /// The verdict banner's colour: usable without warnings, usable with some, not usable.
 pub(crate) fn tone_of(r: &CalibrationReport) -> (Tone, &'static str) {
@@ -261,23 +253,25 @@ fn parameters_section(p: &mut Page, r: &CalibrationReport) {
         if !e.estimated && fixed.is_none() {
             continue;
         }
-        let u = unit_label(e.unit);
+        let (u, f) = unit_display(e.unit);
         let row = if e.estimated {
             vec![
                 e.name.clone(),
                 u.into(),
-                milli(e.nominal),
-                milli(e.estimate),
-                milli(e.estimate - e.nominal),
-                e.std_error.map(milli).unwrap_or_else(|| "-".into()),
+                scaled(e.nominal, f),
+                scaled(e.estimate, f),
+                scaled(e.estimate - e.nominal, f),
+                e.std_error
+                    .map(|s| scaled(s, f))
+                    .unwrap_or_else(|| "-".into()),
                 "estimated".into(),
             ]
         } else {
             vec![
                 format!("\u{1}fixed\u{1}{}", e.name),
                 u.into(),
-                milli(e.nominal),
-                milli(e.estimate),
+                scaled(e.nominal, f),
+                scaled(e.estimate, f),
                 "".into(),
                 "".into(),
                 format!("fixed: {}", fixed.map_or("", |f| f.1.as_str())),
@@ -407,19 +401,19 @@ fn kf_section(p: &mut Page, r: &CalibrationReport) {
         .enumerate()
         .map(|(i, name)| {
             let e = r.parameters.iter().find(|e| &e.name == name);
-            let u = e.map_or("mm", |e| unit_label(e.unit));
+            let (u, f) = e.map_or(("mm", 1e3), |e| unit_display(e.unit));
             // A short row (a hand-edited report) leaves a gap, not a panic.
             let v: Vec<f64> = h
                 .steps
                 .iter()
-                .map(|s| s.get(i).map_or(f64::NAN, |x| x * 1e3))
+                .map(|s| s.get(i).map_or(f64::NAN, |x| x * f))
                 .collect();
             let mut c = LineChart::new(name.clone())
                 .x_label("pose")
                 .y_label(u)
                 .series(Series::from_values("estimate", &v, 0.0));
             if let Some(e) = e {
-                c = c.reference(RefLine::new(e.nominal * 1e3, "nominal").in_legend(true));
+                c = c.reference(RefLine::new(e.nominal * f, "nominal").in_legend(true));
             }
             c
         })

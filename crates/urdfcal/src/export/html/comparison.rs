@@ -282,17 +282,14 @@ pub fn comparison_html(pg: &ComparisonPage<'_>) -> String {
             .enumerate()
             .map(|(k, &i)| {
                 let prm = &cal.registry.params[i];
-                let unit = match prm.unit {
-                    crate::params::Unit::Metre => "mm",
-                    crate::params::Unit::Radian => "mrad",
-                };
-                let v: Vec<f64> = h.row(k).iter().map(|x| x * 1e3).collect();
+                let (unit, f) = super::page::unit_display(prm.unit);
+                let v: Vec<f64> = h.row(k).iter().map(|x| x * f).collect();
                 let mut c = LineChart::new(prm.name.clone())
                     .x_label("pose")
                     .y_label(unit)
                     .series(Series::from_values("estimate", &v, 0.0));
                 c = match pg.truth {
-                    Some(t) => c.reference(RefLine::new(t[i] * 1e3, "true").in_legend(true)),
+                    Some(t) => c.reference(RefLine::new(t[i] * f, "true").in_legend(true)),
                     None => {
                         c.reference(RefLine::new(cal.nominal[i] * 1e3, "nominal").in_legend(true))
                     }
@@ -342,16 +339,16 @@ pub fn comparison_html(pg: &ComparisonPage<'_>) -> String {
             .iter()
             .filter(|e| e.estimated)
             .map(|e| {
+                let (unit, f) = super::page::unit_display(e.unit);
                 vec![
                     e.name.clone(),
-                    match e.unit {
-                        crate::params::Unit::Metre => "mm".into(),
-                        crate::params::Unit::Radian => "mrad".into(),
-                    },
-                    milli(e.nominal),
-                    milli(e.estimate),
-                    milli(e.estimate - e.nominal),
-                    e.std_error.map(milli).unwrap_or_else(|| "-".into()),
+                    unit.into(),
+                    super::page::scaled(e.nominal, f),
+                    super::page::scaled(e.estimate, f),
+                    super::page::scaled(e.estimate - e.nominal, f),
+                    e.std_error
+                        .map(|s| super::page::scaled(s, f))
+                        .unwrap_or_else(|| "-".into()),
                 ]
             })
             .collect();

@@ -12,6 +12,27 @@ pub fn esc(text: &str) -> String {
 
 /// Millimetres (or milliradians) with three decimals from metres (radians); `-` when
 /// not finite.
+/// How a parameter of unit `u` is shown: the printed unit and the factor from SI.
+pub(crate) fn unit_display(u: crate::params::Unit) -> (&'static str, f64) {
+    use crate::params::Unit;
+    match u {
+        Unit::Metre => ("mm", 1e3),
+        Unit::Radian => ("mrad", 1e3),
+        Unit::RadianPerNewtonMetre => ("mrad/(N·m)", 1e3),
+        Unit::MetrePerNewton => ("mm/N", 1e3),
+        Unit::Kilogram => ("kg", 1.0),
+    }
+}
+
+/// `x · factor` with three decimals, `-` when not finite.
+pub(crate) fn scaled(x: f64, factor: f64) -> String {
+    if x.is_finite() {
+        format!("{:.3}", x * factor)
+    } else {
+        "-".into()
+    }
+}
+
 pub(crate) fn milli(x: f64) -> String {
     if x.is_finite() {
         format!("{:.3}", x * 1e3)
