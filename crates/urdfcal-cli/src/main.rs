@@ -61,6 +61,9 @@ enum Command {
     /// Plan a campaign: the joint vectors that identify the parameters best, or the
     /// axis method's sweep schedule.
     Plan(cmd::plan::Args),
+    /// Import a recorded campaign: ROS joint states and tracker samples as a poses
+    /// file, one pose per stationary window.
+    Import(cmd::import::Args),
 }
 
 /// The command line, with negative numbers taken as option values (`--noise-mm -1` is
@@ -110,6 +113,7 @@ fn main() {
         Command::Study(a) => cmd::study::run(a),
         Command::Compare(a) => cmd::compare::run(a),
         Command::Plan(a) => cmd::plan::run(a),
+        Command::Import(a) => cmd::import::run(a),
     };
     if let Err(e) = result {
         std::process::exit(e.report());

@@ -16,6 +16,8 @@ mod fixture;
 #[path = "cli_core/helpers.rs"]
 #[allow(dead_code)]
 mod helpers;
+#[path = "cli_catalogue/import_cases.rs"]
+mod import_cases;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -225,4 +227,10 @@ fn catalogue_axes_info_params() {
     run_table(f.path(), cases::axes());
     run_table(f.path(), cases::info());
     run_table(f.path(), cases::params());
+}
+
+#[test]
+fn catalogue_import() {
+    let f = import_cases::build();
+    run_table(f.path(), import_cases::import());
 }

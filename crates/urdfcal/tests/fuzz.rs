@@ -14,6 +14,8 @@ mod common;
 mod engine;
 #[path = "fuzz/gen_urdf.rs"]
 mod gen_urdf;
+#[path = "fuzz/import_targets.rs"]
+mod import_targets;
 #[path = "fuzz/mutate.rs"]
 mod mutate;
 #[path = "fuzz/regressions.rs"]
@@ -41,6 +43,16 @@ fn fuzz_sweeps() {
 }
 
 #[test]
+fn fuzz_cdr() {
+    engine::run(&import_targets::CDR);
+}
+
+#[test]
+fn fuzz_import() {
+    engine::run(&import_targets::IMPORT);
+}
+
+#[test]
 fn fuzz_corrections() {
     engine::run(&targets::CORRECTIONS);
 }
@@ -60,6 +72,8 @@ fn corpus_files_are_accepted() {
         &targets::SWEEPS,
         &targets::CORRECTIONS,
         &targets::REPORT,
+        &import_targets::CDR,
+        &import_targets::IMPORT,
     ] {
         for (name, bytes) in corpus(t.name) {
             let v = (t.check)(&bytes);
@@ -85,6 +99,16 @@ fn replay_poses() {
 #[test]
 fn replay_sweeps() {
     engine::replay(&targets::SWEEPS);
+}
+
+#[test]
+fn replay_cdr() {
+    engine::replay(&import_targets::CDR);
+}
+
+#[test]
+fn replay_import() {
+    engine::replay(&import_targets::IMPORT);
 }
 
 #[test]

@@ -7,6 +7,7 @@ pub mod compare;
 pub mod demo;
 pub mod export;
 pub mod fk;
+pub mod import;
 pub mod info;
 pub mod model_print;
 pub mod params;

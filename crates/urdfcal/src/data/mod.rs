@@ -21,6 +21,7 @@
 //! Poses are read into flat arrays (`f64` joint values and coordinates, no per-row
 //! allocation): reading a file takes the file's bytes once plus the arrays.
 
+pub mod import;
 mod limits;
 pub mod mapping;
 mod poses;
