@@ -134,7 +134,7 @@ fn import_of_the_rostopic_csv_gives_the_first_poses() {
 }
 
 #[test]
-fn refusals_name_the_cause() {
+fn import_refusals_name_the_cause() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("p.csv");
     // No offset: nothing falls in a window.
