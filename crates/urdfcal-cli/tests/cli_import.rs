@@ -101,11 +101,11 @@ fn import_of_the_bag_is_the_schedule_and_calibrates() {
         .assert()
         .success();
     let r: serde_json::Value = serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
-    let text = r.to_string();
-    assert!(
-        text.contains("\"poses\"") || text.contains("identification"),
-        "{text:.300}"
-    );
+    // The nominal model (urdfcal's FK) meets the imported points (numpy's FK of the
+    // schedule) to the 1e-7 mm the tracker file is written to.
+    let rms = r["frame_check"]["rms_nominal_m"].as_f64().unwrap();
+    assert!(rms < 1e-9, "{rms}");
+    assert!(r["sigma_posterior_m"].as_f64().unwrap() < 1e-9);
 }
 
 #[test]

@@ -131,7 +131,20 @@ fn import_error(flag: &str, e: ImportError) -> CliError {
     }
 }
 
+/// The mcap crate may panic on a malformed file; the library turns that panic into an
+/// error naming the file, so its message is not printed.
+fn quiet_mcap_panics() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if info.location().is_some_and(|l| l.file().contains("/mcap-")) {
+            return;
+        }
+        default(info)
+    }));
+}
+
 pub fn run(a: Args) -> CliResult {
+    quiet_mcap_panics();
     Files::new()
         .input("--urdf", a.robot.urdf.as_deref())
         .input("--joint-states", Some(&a.joint_states))

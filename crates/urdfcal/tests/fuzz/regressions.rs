@@ -67,3 +67,27 @@ fn regression_rounding_at_the_ninth_decimal() {
     let v = (super::targets::CORRECTIONS.check)(&bytes);
     assert!(matches!(v, Ok(super::engine::Verdict::Accepted)), "{v:?}");
 }
+
+/// An uncompressed MCAP chunk whose inner record is longer than the chunk: mcap 0.26's
+/// linear reader subtracts the record's length from the chunk's remaining bytes and
+/// overflows (a panic with overflow checks). The joint-state reader catches it as an
+/// error of the file (`data/import/mcap_states.rs`, `read_into`).
+#[test]
+fn regression_mcap_chunk_record_longer_than_chunk_is_an_error() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/import/fuzz_mcap_chunk_underflow.mcap");
+    let bytes = std::fs::read(path).unwrap();
+    let names = [
+        "left_s0", "left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2",
+    ];
+    let e = urdfcal::data::import::JointStates::read_mcap(
+        &bytes,
+        "f.mcap",
+        &names,
+        &Default::default(),
+        None,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("f.mcap: not a readable MCAP file"), "{e}");
+}

@@ -20,7 +20,15 @@ struct Columns {
 }
 
 fn columns(t: &Records) -> Result<Columns, DataError> {
-    let find = |h: &str| t.header.iter().position(|c| c == h);
+    // Header names to columns (a header of thousands of columns is looked up often).
+    let index: std::collections::HashMap<&str, usize> = t
+        .header
+        .iter()
+        .enumerate()
+        .rev()
+        .map(|(i, h)| (h.as_str(), i))
+        .collect();
+    let find = |h: &str| index.get(h).copied();
     let not_rostopic = |column: &str| DataError::MissingColumn {
         file: t.file.clone(),
         column: column.to_string(),

@@ -53,29 +53,20 @@ pub(super) fn read_into(
             ),
         )
     };
-    // (topic, schema name, message encoding) of every channel seen, and the messages
-    // of the joint-state channels: (log time, data).
-    let mut channels: Vec<(String, String, String)> = Vec::new();
-    let mut messages: Vec<(String, u64, Vec<u8>)> = Vec::new();
-    for m in mcap::MessageStream::new(bytes).map_err(not_mcap)? {
-        let m = m.map_err(not_mcap)?;
-        let ch = &m.channel;
-        let schema = ch.schema.as_ref().map_or(String::new(), |s| s.name.clone());
-        if !channels.iter().any(|(t, _, _)| *t == ch.topic) {
-            channels.push((
-                ch.topic.clone(),
-                schema.clone(),
-                ch.message_encoding.clone(),
-            ));
+    // The mcap crate can panic on a malformed file (0.26: an uncompressed chunk whose
+    // record is longer than the chunk underflows a subtraction, found by the fuzzer):
+    // such a panic is an error of the file here, not a crash.
+    let read = std::panic::catch_unwind(|| scan(bytes, topic));
+    let (channels, messages) = match read {
+        Ok(r) => r.map_err(not_mcap)?,
+        Err(_) => {
+            return Err(bad(
+                "not a readable MCAP file: a malformed record (the MCAP reader failed on it)"
+                    .into(),
+                Some("a damaged recording can be repaired with `ros2 bag reindex`"),
+            ))
         }
-        let wanted = match topic {
-            Some(t) => ch.topic == t,
-            None => schema == JOINT_STATE_SCHEMA,
-        };
-        if wanted {
-            messages.push((ch.topic.clone(), m.log_time, m.data.into_owned()));
-        }
-    }
+    };
     let listed = || {
         if channels.is_empty() {
             "it has no messages".to_string()
@@ -191,6 +182,35 @@ pub(super) fn read_into(
         s.receive.push(seconds_from_ns(*log_time as i128));
     }
     Ok(())
+}
+
+/// `(topic, schema name, message encoding)` of every channel, and `(topic, log time,
+/// data)` of the messages of the joint-state channels (or of `topic`).
+type Scanned = (Vec<(String, String, String)>, Vec<(String, u64, Vec<u8>)>);
+
+fn scan(bytes: &[u8], topic: Option<&str>) -> Result<Scanned, mcap::McapError> {
+    let mut channels: Vec<(String, String, String)> = Vec::new();
+    let mut messages: Vec<(String, u64, Vec<u8>)> = Vec::new();
+    for m in mcap::MessageStream::new(bytes)? {
+        let m = m?;
+        let ch = &m.channel;
+        let schema = ch.schema.as_ref().map_or(String::new(), |s| s.name.clone());
+        if !channels.iter().any(|(t, _, _)| *t == ch.topic) {
+            channels.push((
+                ch.topic.clone(),
+                schema.clone(),
+                ch.message_encoding.clone(),
+            ));
+        }
+        let wanted = match topic {
+            Some(t) => ch.topic == t,
+            None => schema == JOINT_STATE_SCHEMA,
+        };
+        if wanted {
+            messages.push((ch.topic.clone(), m.log_time, m.data.into_owned()));
+        }
+    }
+    Ok((channels, messages))
 }
 
 /// Reads a ROS 2 bag folder (see the module docs).
