@@ -16,6 +16,8 @@ mod fixture;
 #[path = "cli_core/helpers.rs"]
 #[allow(dead_code)]
 mod helpers;
+#[path = "cli_catalogue/import_cases.rs"]
+mod import_cases;
 #[path = "cli_catalogue/targets.rs"]
 mod targets;
 
@@ -240,4 +242,10 @@ fn catalogue_axes_info_params() {
 fn catalogue_targets() {
     let f = fixture::build(false);
     run_table(f.path(), targets::targets());
+}
+
+#[test]
+fn catalogue_import() {
+    let f = import_cases::build();
+    run_table(f.path(), import_cases::import());
 }

@@ -9,6 +9,7 @@ pub mod demo;
 pub mod demo_html;
 pub mod export;
 pub mod fk;
+pub mod import;
 pub mod info;
 pub mod model_print;
 pub mod params;

@@ -24,6 +24,7 @@
 //! allocation): reading a file takes the file's bytes once plus the arrays.
 
 pub mod extra;
+pub mod import;
 mod limits;
 pub mod mapping;
 mod poses;
