@@ -86,7 +86,20 @@ pub fn run(a: Args) -> CliResult {
         .transpose()?;
     let twin = truth.as_ref().and_then(|t| t.twin.as_ref());
     // On the twin: the paper's Table 6 rows (and their figures), then urdfcal's.
-    let twin_methods = twin.map(|_| urdfcal::calibrate::twin::twin_methods(sigma));
+    // ... with the joint compliances of the URDF's masses under the default gravity.
+    let twin_compliance = twin
+        .map(|_| {
+            urdfcal::model::ComplianceModel::new(
+                &r.urdf,
+                chain,
+                nalgebra::Vector3::from(super::compliance::DEFAULT_GRAVITY),
+                None,
+            )
+            .map_err(|e| CliError::input(format!("the twin's compliance model: {e}")))
+        })
+        .transpose()?;
+    let twin_methods =
+        twin.map(|_| urdfcal::calibrate::twin::twin_methods(sigma, twin_compliance.as_ref()));
     let mut methods = match &twin_methods {
         Some(t) => t.iter().map(|m| m.spec.clone()).collect(),
         None => all_methods(sigma),

@@ -80,3 +80,60 @@ fn with_every_effect_off_the_twin_has_no_sigma_and_exact_points() {
         }
     }
 }
+
+/// Issue 9's goal on the twin (150 + 150 poses, seed 0): with the joint compliances
+/// identified, the validation error against the truth is within 20 % of the full
+/// model's bound; the geometry-only fit stays far above it.
+#[test]
+fn with_compliance_identified_lm_and_ekf_reach_the_full_models_bound() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    urdfcal()
+        .args([
+            "simulate",
+            "--scenario",
+            "paper-experiment",
+            "--seed",
+            "0",
+            "--out",
+        ])
+        .arg(d)
+        .assert()
+        .success();
+    let a = urdfcal()
+        .arg("compare")
+        .arg("--urdf")
+        .arg(d.join("nominal.urdf"))
+        .args(["--tip", "left_wrist", "--tool", "0,0,0.1586", "--poses"])
+        .arg(d.join("identify.csv"))
+        .arg("--validate")
+        .arg(d.join("validate.csv"))
+        .arg("--truth")
+        .arg(d.join("truth.json"))
+        .arg("--json")
+        .assert()
+        .success();
+    let j = json_of(&a);
+    let bound = j["bound_full_model"]["vs_truth_mean_m"].as_f64().unwrap();
+    let vs_truth = |name: &str| {
+        j["methods"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["name"] == name)
+            .unwrap_or_else(|| panic!("no row {name}: {j}"))["vs_truth"]["mean_m"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{name} has no error against the truth: {j}"))
+    };
+    let geometry = vs_truth("lm (geometry only)");
+    eprintln!("bound of the full model {bound:e} m, geometry only {geometry:e} m");
+    for name in ["lm (geometry + compliance)", "ekf (geometry + compliance)"] {
+        let e = vs_truth(name);
+        eprintln!("{name}: {e:e} m ({:.3} of the bound)", e / bound);
+        assert!(
+            e <= 1.2 * bound,
+            "{name}: {e} m against the bound {bound} m"
+        );
+    }
+    assert!(geometry > 3.0 * bound, "{geometry} {bound}");
+}

@@ -9,13 +9,14 @@
 //! urdfcal's nonlinear fit of the geometry (positions, orientations, offsets, base,
 //! tool): the base group absorbs the tracker frame.
 //!
-//! Hook for the compliance rows (issue 9 item 5): once the estimators have the
-//! `compliance` parameter group, [`twin_methods`] adds `lm` and `ekf` with it (see the
-//! `COMPLIANCE HOOK` comment) and `compare` prints them after the geometry-only row.
+//! Given the robot's compliance model (its masses and gravity), [`twin_methods`] adds
+//! `lm` and `ekf` with the `compliance` group (issue 9 item 5); `compare` prints them
+//! after the geometry-only row.
 
 use super::compare::MethodSpec;
 use super::options::{CalibrateOptions, KfConfig, KfPreset, Method};
 use crate::axis::PlaneMethod;
+use crate::model::ComplianceModel;
 use crate::params::Group;
 use crate::sim::twin::{Table6Row, TABLE6};
 
@@ -42,8 +43,10 @@ pub const TWIN_GEOMETRY_GROUPS: [Group; 5] = [
     Group::Tool,
 ];
 
-/// The twin's methods (module docs), σ the pose noise where a file has no `sigma`.
-pub fn twin_methods(sigma_m: f64) -> Vec<TwinMethod> {
+/// The twin's methods (module docs), σ the pose noise where a file has no `sigma`;
+/// with `compliance` (the nominal robot's masses and gravity) also `lm` and `ekf` with
+/// the joint compliances.
+pub fn twin_methods(sigma_m: f64, compliance: Option<&ComplianceModel>) -> Vec<TwinMethod> {
     let linear = |method, preset| {
         let mut o = CalibrateOptions {
             method,
@@ -61,7 +64,7 @@ pub fn twin_methods(sigma_m: f64) -> Vec<TwinMethod> {
     };
     lm.nonlinear.groups = TWIN_GEOMETRY_GROUPS.to_vec();
     lm.nonlinear.use_sweeps = false;
-    let methods = vec![
+    let mut methods = vec![
         TwinMethod {
             spec: MethodSpec::new(
                 "axis + kf (paper kf settings, tls planes)",
@@ -84,13 +87,26 @@ pub fn twin_methods(sigma_m: f64) -> Vec<TwinMethod> {
             paper: table6("axis method"),
         },
         TwinMethod {
-            spec: MethodSpec::new("lm (geometry only)", lm),
+            spec: MethodSpec::new("lm (geometry only)", lm.clone()),
             paper: None,
         },
-        // COMPLIANCE HOOK (issue 9 item 5): after the compliance group lands, push here
-        //   "lm (geometry + compliance)": `lm` with `Group::Compliance` added to
-        //   TWIN_GEOMETRY_GROUPS, and "ekf (geometry + compliance)" likewise with
-        //   `Method::Ekf`; `paper: None`. `compare` prints every entry in order.
     ];
+    if let Some(model) = compliance {
+        let mut groups = TWIN_GEOMETRY_GROUPS.to_vec();
+        groups.push(Group::Compliance);
+        for (name, method) in [
+            ("lm (geometry + compliance)", Method::Lm),
+            ("ekf (geometry + compliance)", Method::Ekf),
+        ] {
+            let mut o = lm.clone();
+            o.method = method;
+            o.nonlinear.groups = groups.clone();
+            o.nonlinear.compliance = Some(model.clone());
+            methods.push(TwinMethod {
+                spec: MethodSpec::new(name, o),
+                paper: None,
+            });
+        }
+    }
     methods
 }

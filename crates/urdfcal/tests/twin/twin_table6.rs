@@ -9,7 +9,10 @@ use urdfcal::sim::twin::{Effect, DEFAULT_TRACKER_FRAME};
 /// Mean validation errors (mm) vs the measurements: nominal, then each twin method.
 fn rows(seed: u64) -> Vec<(String, f64)> {
     let s = twin(&Effect::ALL, Some(DEFAULT_TRACKER_FRAME), seed);
-    let methods: Vec<_> = twin_methods(1e-3).into_iter().map(|m| m.spec).collect();
+    let methods: Vec<_> = twin_methods(1e-3, None)
+        .into_iter()
+        .map(|m| m.spec)
+        .collect();
     let c = compare(
         &s.robot.chain,
         &s.robot.nominal_params,

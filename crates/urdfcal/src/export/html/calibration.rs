@@ -93,7 +93,7 @@ pub fn calibration_html(r: &CalibrationReport, ev: &Evidence) -> String {
     kf_section(&mut p, r);
     sweeps_section(&mut p, &r.sweeps, None);
     selection_section(&mut p, r);
-    compliance_section(&mut p, ev);
+    compliance_section(&mut p, r, ev);
     p.finish(
         &title,
         &format!(
@@ -559,7 +559,64 @@ fn selection_section(p: &mut Page, r: &CalibrationReport) {
     p.close();
 }
 
-fn compliance_section(p: &mut Page, ev: &Evidence) {
+fn compliance_section(p: &mut Page, r: &CalibrationReport, ev: &Evidence) {
+    if let Some(c) = &r.compliance {
+        p.open("compliance", "Joint compliance");
+        p.para(&format!(
+            "Each joint stands at q − c·τ(q) when its encoder reads q (τ the gravity torque, gravity {:.3}, {:.3}, {:.3} m/s² in the base frame). Compliance c in mrad/(N·m) (mm/N for a prismatic joint), stiffness 1/c in N·m/rad (N/m).",
+            c.gravity[0], c.gravity[1], c.gravity[2]
+        ));
+        let opt = |x: Option<f64>, f: f64| x.map(|v| scaled(v, f)).unwrap_or_else(|| "-".into());
+        let rows: Vec<Vec<String>> = c
+            .joints
+            .iter()
+            .map(|j| {
+                let status = if j.estimated {
+                    "estimated".to_string()
+                } else {
+                    match &j.fixed_reason {
+                        Some(why) => format!("fixed: {why}"),
+                        None => "not estimated".to_string(),
+                    }
+                };
+                vec![
+                    j.joint.clone(),
+                    scaled(j.compliance, 1e3),
+                    opt(j.std_error, 1e3),
+                    opt(j.stiffness, 1.0),
+                    opt(j.stiffness_std_error, 1.0),
+                    status,
+                ]
+            })
+            .collect();
+        p.table_cols(
+            &[
+                "joint",
+                "compliance [mrad/(N·m)]",
+                "std error",
+                "stiffness [N·m/rad]",
+                "std error",
+                "status",
+            ],
+            1..5,
+            &rows,
+        );
+        let pl = &c.payload;
+        p.para(&format!(
+            "Payload {} kg{}{}.",
+            scaled(pl.mass_kg, 1.0),
+            pl.std_error_kg
+                .map(|s| format!(" ± {} kg", scaled(s, 1.0)))
+                .unwrap_or_default(),
+            if pl.estimated {
+                " (estimated)"
+            } else {
+                " (given)"
+            }
+        ));
+        p.close();
+        return;
+    }
     if ev.compliance.is_empty() {
         return;
     }
