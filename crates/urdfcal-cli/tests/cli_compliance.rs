@@ -84,11 +84,22 @@ fn calibrate_writes_compliance_json_and_validate_fk_apply_it() {
             "--sigma-mm",
             "0.01",
         ])
-        .args(["--out", "cal.urdf", "--report", "r.json"])
+        .args([
+            "--out", "cal.urdf", "--report", "r.json", "--html", "r.html",
+        ])
         .assert()
         .success();
     let out = stdout_of(&a);
     println!("{out}");
+    // The HTML report has the compliance table, with every joint of the report.
+    let html = text(&d.join("r.html"));
+    assert!(html.contains("Joint compliance") && html.contains("stiffness [N·m/rad]"));
+    for j in json(&d.join("r.json"))["compliance"]["joints"]
+        .as_array()
+        .unwrap()
+    {
+        assert!(html.contains(j["joint"].as_str().unwrap()));
+    }
     assert!(
         out.contains("joint compliance") && out.contains("stiffness"),
         "{out}"

@@ -125,3 +125,39 @@ fn demo_writes_html_and_markdown() {
     let md = text(&d.join("demo.md"));
     assert!(md.starts_with("## urdfcal comparison of 9 methods"), "{md}");
 }
+
+#[test]
+fn with_several_targets_the_residuals_are_drawn_per_target() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    urdfcal()
+        .arg("simulate")
+        .arg("--out")
+        .arg(d)
+        .args(["--n-identify", "40", "--n-validate", "15"])
+        .args(["--targets", "A=0,0,0.1,B=0.05,0,0.1"])
+        .assert()
+        .success();
+    urdfcal()
+        .arg("calibrate")
+        .arg("--urdf")
+        .arg(d.join("nominal.urdf"))
+        .args(["--tip", "left_hand_link"])
+        .arg("--poses")
+        .arg(d.join("identify.csv"))
+        .arg("--validate")
+        .arg(d.join("validate.csv"))
+        .arg("--out")
+        .arg(d.join("o.urdf"))
+        .arg("--html")
+        .arg(d.join("r.html"))
+        .assert()
+        .success();
+    let html = std::fs::read_to_string(d.join("r.html")).unwrap();
+    self_contained(&html);
+    assert!(inline_svgs(&html) > 0);
+    for label in ["target A", "target B"] {
+        assert!(html.contains(label), "no residuals for {label}");
+    }
+    assert!(!html.contains("all poses"));
+}

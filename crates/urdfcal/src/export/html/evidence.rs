@@ -48,8 +48,10 @@ pub struct Evidence {
 }
 
 impl Evidence {
-    /// The errors of the nominal and the calibrated model of `cal` on the poses given;
-    /// the residuals take the label `"all poses"`.
+    /// The errors of the nominal and the calibrated model of `cal` on the poses given
+    /// (at the joints as they stand under gravity when `cal` estimated compliance); the
+    /// residuals take one label per target when the poses measure several, else
+    /// `"all poses"`.
     pub fn new(
         chain: &Chain,
         cal: &Calibration,
@@ -58,18 +60,35 @@ impl Evidence {
     ) -> Evidence {
         let before = chain.kinematics(cal.nominal.as_slice());
         let after = chain.kinematics(cal.params.as_slice());
+        let deflect = |params: &[f64], p: &PoseSet| match &cal.compliance {
+            Some(m) => m.deflect_poses(chain, params, p),
+            None => p.clone(),
+        };
         let set = |p: &PoseSet| SetErrors {
             file: p.file.clone(),
-            before: PoseErrors::of(&before, p).measured,
-            after: PoseErrors::of(&after, p).measured,
+            before: PoseErrors::of(&before, &deflect(cal.nominal.as_slice(), p)).measured,
+            after: PoseErrors::of(&after, &deflect(cal.params.as_slice(), p)).measured,
         };
-        let identify = identify.map(set);
-        let residuals = identify
-            .iter()
-            .map(|s| ("all poses".to_string(), s.after.clone()))
-            .collect();
+        let residuals = match identify {
+            Some(p) if p.targets().len() > 1 => {
+                let after = set(p).after;
+                p.targets()
+                    .iter()
+                    .enumerate()
+                    .map(|(k, name)| {
+                        let rows = (0..p.len())
+                            .filter(|&i| p.target_of(i) == k)
+                            .map(|i| after[i])
+                            .collect();
+                        (format!("target {name}"), rows)
+                    })
+                    .collect()
+            }
+            Some(p) => vec![("all poses".to_string(), set(p).after)],
+            None => Vec::new(),
+        };
         Evidence {
-            identify,
+            identify: identify.map(set),
             validate: validate.map(set),
             residuals,
             compliance: Vec::new(),
