@@ -67,7 +67,7 @@ def test_bad_arrays(chain, bad, match, fn):
 
 def test_empty(chain):
     assert chain.fk(np.zeros((0, 7))).shape == (0, 3)
-    assert chain.position_jacobian(np.zeros((0, 7))).shape == (0, 3, 58)
+    assert chain.position_jacobian(np.zeros((0, 7))).shape == (0, 3, 66)
 
 
 def test_calibrate_arrays_checked(chain, q):

@@ -92,8 +92,11 @@ def test_info_and_names():
     assert info["base"] == "base" and info["tip"] == "left_hand_link"
     assert info["dof"] == 7 == len(chain.joint_names)
     assert [j["name"] for j in info["joints"]] == chain.joint_names
-    assert info["n_parameters"] == len(chain.parameter_names) == 7 * 7 + 9
-    assert chain.nominal_parameters.shape == (58,)
+    # 7 slots per joint, base 6, tool 3, then one compliance per joint and the payload.
+    assert info["n_parameters"] == len(chain.parameter_names) == 7 * 7 + 9 + 7 + 1
+    assert chain.nominal_parameters.shape == (66,)
+    assert chain.parameter_names[58] == "left_s0.compliance"
+    assert chain.parameter_names[-1] == "payload.mass"
 
 
 def test_many_poses_one_call():
