@@ -598,11 +598,13 @@ pub fn print_summary(chain: &Chain, cal: &Calibration, rep: &CalibrationReport) 
     }
     if let Some(lm) = &rep.lm {
         println!(
-            "levenberg-marquardt: {:?} after {} iterations, cost {:.6e} -> {:.6e}{}",
+            "levenberg-marquardt: {:?} after {} iterations, cost {:.6e} -> {:.6e}, {} linearisation pass{}{}",
             lm.termination,
             lm.iterations,
             lm.initial_cost,
             lm.cost,
+            lm.passes,
+            if lm.passes == 1 { "" } else { "es (re-linearised at the estimate)" },
             if lm.converged {
                 ""
             } else {

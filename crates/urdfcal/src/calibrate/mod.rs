@@ -41,6 +41,7 @@ pub mod identify;
 mod linear;
 pub mod model;
 pub mod nonlinear;
+mod relin;
 mod options;
 pub mod report;
 mod result;

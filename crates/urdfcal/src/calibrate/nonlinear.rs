@@ -35,6 +35,15 @@
 //! the fit is then repeated once from nominal without them ([`LmSummary::refit`] says
 //! which and why; [`crate::calibrate::Calibration::weak`] lists the weak ones).
 //!
+//! **Re-linearisation** (LM): the parameters the analysis fixes are symmetries only to
+//! first order where rotations are involved, so after a converged fit the estimate is
+//! folded into the nominal frames, the analysis is repeated there and LM refits from
+//! it, until a pass no longer changes the estimate (at most 6 linearisation points;
+//! [`LmSummary::passes`]; the rules are in `calibrate/relin.rs`). The estimate, its
+//! covariance and [`crate::calibrate::Calibration::identifiability`] are the last
+//! pass's, expressed relative to the user's nominal; the EKF is not re-linearised this
+//! way (its prior is centred on the start).
+//!
 //! **Priors** ([`NonlinearOptions::priors`]): one more measurement kind,
 //! [`crate::problem::ParamPriors`], so LM's solution is the maximum a posteriori
 //! estimate; the statistical EKF takes the prior σ as `P0`. Parameters with a prior
@@ -98,6 +107,7 @@ use super::identify::{
 };
 use super::model::resolve_names;
 use super::options::{CalibrateOptions, EkfPreset, Method, NonlinearOptions};
+use super::relin::{relinearise, Fit};
 use super::result::{
     Calibration, DownweightedPose, EkfSummary, LmLeg, LmSummary, Refit, WeakParam,
 };
@@ -113,11 +123,11 @@ use crate::problem::{
 use crate::report::Information;
 
 /// The data of one nonlinear fit.
-struct Data<'a> {
-    chain: &'a Chain,
-    points: PointMeasurements<'a>,
-    priors: AxisPriors<'a>,
-    params: ParamPriors,
+pub(super) struct Data<'a> {
+    pub(super) chain: &'a Chain,
+    pub(super) points: PointMeasurements<'a>,
+    pub(super) priors: AxisPriors<'a>,
+    pub(super) params: ParamPriors,
 }
 
 impl Data<'_> {
@@ -179,15 +189,18 @@ pub(super) fn run(
     )?;
     let selection = super::compliance::explain_fixed(chain, selection);
     out.priors = nl.priors.clone();
-    match opts.method {
-        Method::Ekf => run_ekf(&data, &selection, nl, out)?,
+    let last = match opts.method {
+        Method::Ekf => {
+            run_ekf(&data, &selection, nl, out)?;
+            None
+        }
         _ => run_lm(&data, &selection, nl, opts.sigma_fixed, out)?,
-    }
-    out.identifiability = Some(selection);
+    };
+    out.identifiability = Some(last.unwrap_or(selection));
     Ok(())
 }
 
-fn lm_fit(
+pub(super) fn lm_fit(
     data: &Data<'_>,
     start: &Params,
     kept: &[usize],
@@ -211,11 +224,11 @@ fn lm_fit(
 }
 
 /// What [`check_solution`] found.
-struct SolutionCheck {
+pub(super) struct SolutionCheck {
     at_solution: Option<Selection>,
-    poorly_determined: Vec<(String, f64)>,
-    weak: Vec<WeakParam>,
-    fixed: Vec<usize>,
+    pub(super) poorly_determined: Vec<(String, f64)>,
+    pub(super) weak: Vec<WeakParam>,
+    pub(super) fixed: Vec<usize>,
 }
 
 /// The parameters the first solution `params` shows the data do not determine: exact
@@ -227,7 +240,7 @@ struct SolutionCheck {
 ///
 /// [`WeakRule::keep`]: crate::calibrate::WeakRule::keep
 /// [`WeakRule::threshold`]: crate::calibrate::WeakRule::threshold
-fn check_solution(
+pub(super) fn check_solution(
     data: &Data<'_>,
     out: &Calibration,
     params: &Params,
@@ -348,7 +361,7 @@ const WEAK_MAX_SCALE: f64 = 3.0;
 /// [`NonlinearOptions::max_iterations`] continues it when the check fixes nothing).
 const FIRST_FIT_ITERATIONS: usize = 30;
 
-fn leg(role: &str, rep: &lm::LmReport) -> LmLeg {
+pub(super) fn leg(role: &str, rep: &lm::LmReport) -> LmLeg {
     LmLeg {
         role: role.to_string(),
         iterations: rep.iterations,
@@ -365,7 +378,7 @@ fn run_lm(
     nl: &NonlinearOptions,
     sigma_fixed: bool,
     out: &mut Calibration,
-) -> Result<(), CalibError> {
+) -> Result<Option<Selection>, CalibError> {
     let mut kept = selection.kept.clone();
     // The first fit only has to get near the solution for the check: where the data do
     // not determine a parameter LM can wander in a flat valley for its whole budget.
@@ -423,6 +436,23 @@ fn run_lm(
             fixed: check.fixed,
         });
     }
+    let after_fit = refit.as_ref().map(|r| r.fixed.clone()).unwrap_or_default();
+    let mut fit = Fit { params, kept, rep };
+    let passes = relinearise(
+        data,
+        out,
+        &selection.candidates,
+        &after_fit,
+        sigma_scale,
+        &mut fit,
+        &mut legs,
+        nl,
+    )?;
+    let Fit { params, kept, rep } = fit;
+    out.weak.extend(passes.weak.iter().cloned());
+    if let Some(r) = refit.as_mut() {
+        r.fixed.extend(passes.held.iter().copied());
+    }
     let poses = data.poses();
     let n_poses = poses.len();
     let kin = data.chain.kinematics(params.as_slice());
@@ -468,11 +498,13 @@ fn run_lm(
             .map(|p| data.chain.joints[p.joint].name.clone())
             .collect(),
         refit,
+        passes: passes.passes,
+        pass_changes: passes.changes,
     });
     out.params = params;
     out.estimated = kept;
     out.covariance = rep.covariance;
-    Ok(())
+    Ok(passes.selection)
 }
 
 fn run_ekf(

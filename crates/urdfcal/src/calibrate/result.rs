@@ -187,14 +187,29 @@ pub struct LmSummary {
     /// Set when the first solution showed parameters the data do not determine; the
     /// fit was then repeated from nominal without them.
     pub refit: Option<Refit>,
+    /// Linearisation points of the fit: 1 for the first fit (with its continuation or
+    /// refit), plus one per re-linearisation at the folded estimate
+    /// ([`crate::calibrate::nonlinear`], "Re-linearisation"; at most 6).
+    #[serde(default = "one")]
+    pub passes: usize,
+    /// Largest change of an estimated parameter (m or rad, in the re-based coordinates)
+    /// in each re-linearisation pass, in order; the last is the correction that ended the
+    /// loop.
+    #[serde(default)]
+    pub pass_changes: Vec<f64>,
+}
+
+fn one() -> usize {
+    1
 }
 
 /// One run of the LM solver within a calibration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LmLeg {
     /// Why the leg ran: `first` (up to the solution check), `continued` (the rest of the
-    /// iteration budget from where the first stopped) or `refit` (from nominal, without
-    /// the parameters the check fixed).
+    /// iteration budget from where the first stopped), `refit` (from nominal, without
+    /// the parameters the check fixed) or `relinearised` (from the estimate folded into
+    /// the nominal frames, with the analysis repeated there).
     pub role: String,
     /// Trial steps.
     pub iterations: usize,

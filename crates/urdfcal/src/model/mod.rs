@@ -46,6 +46,7 @@ pub mod kinematics;
 pub mod layout;
 pub mod param_vector;
 pub mod patch;
+pub(crate) mod rebase;
 pub mod so3;
 pub mod targets;
 pub(crate) mod trig;
