@@ -355,7 +355,7 @@ fn information(data: &Data<'_>, at: &Params, kept: &[usize]) -> Result<Informati
 /// The weak rule's a-posteriori σ is at most this times the stated one: a larger
 /// residual scale says the model misfits (another frame, a wrong chain), which more
 /// fixed parameters would not cure.
-const WEAK_MAX_SCALE: f64 = 3.0;
+pub(super) const WEAK_MAX_SCALE: f64 = 3.0;
 
 /// Iterations of the first LM fit before the solution check (the rest of
 /// [`NonlinearOptions::max_iterations`] continues it when the check fixes nothing).
@@ -443,16 +443,13 @@ fn run_lm(
         out,
         &selection.candidates,
         &after_fit,
-        sigma_scale,
+        sigma_fixed,
         &mut fit,
         &mut legs,
         nl,
     )?;
     let Fit { params, kept, rep } = fit;
     out.weak.extend(passes.weak.iter().cloned());
-    if let Some(r) = refit.as_mut() {
-        r.fixed.extend(passes.held.iter().copied());
-    }
     let poses = data.poses();
     let n_poses = poses.len();
     let kin = data.chain.kinematics(params.as_slice());
@@ -500,6 +497,11 @@ fn run_lm(
         refit,
         passes: passes.passes,
         pass_changes: passes.changes,
+        held: passes
+            .held
+            .iter()
+            .map(|&i| out.registry.params[i].name.clone())
+            .collect(),
     });
     out.params = params;
     out.estimated = kept;

@@ -30,7 +30,7 @@
 use super::compliance::{analysis_point, explain_fixed};
 use super::error::CalibError;
 use super::identify::{ident_options, select_on_data};
-use super::nonlinear::{check_solution, leg, lm_fit, Data};
+use super::nonlinear::{check_solution, leg, lm_fit, Data, WEAK_MAX_SCALE};
 use super::options::NonlinearOptions;
 use super::result::{Calibration, LmLeg, WeakParam};
 use crate::estimate::lm::LmReport;
@@ -114,15 +114,16 @@ fn user_covariance(
 /// Re-linearises `fit` (see the module docs) over `candidates`, holding `after_fit` (the
 /// solution check's fixes) fixed; appends one `relinearised` leg per pass to `legs`.
 /// A parameter a pass's analysis frees that the first fit did not estimate goes
-/// through the solution check at that pass's solution (`sigma_scale` as the first
-/// fit's); if the check fixes it, the pass is repeated without it.
+/// through the solution check at that pass's solution (the weak rule's a-posteriori σ
+/// that pass's, unless `sigma_fixed`); if the check fixes it, the pass is repeated
+/// without it.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn relinearise(
     data: &Data<'_>,
     cal: &Calibration,
     candidates: &[usize],
     after_fit: &[usize],
-    sigma_scale: f64,
+    sigma_fixed: bool,
     fit: &mut Fit,
     legs: &mut Vec<LmLeg>,
     nl: &NonlinearOptions,
@@ -176,6 +177,13 @@ pub(super) fn relinearise(
         let (mut p, mut rep) = lm_fit(&rdata, &start, &kept, nl, nl.max_iterations)?;
         legs.push(leg("relinearised", &rep));
         if kept.iter().any(|i| !first_kept.contains(i)) {
+            let dof = rep.rows.saturating_sub(rep.rank);
+            let scale = (2.0 * rep.cost / dof as f64).sqrt();
+            let sigma_scale = if sigma_fixed || dof == 0 || !scale.is_finite() {
+                1.0
+            } else {
+                scale.min(WEAK_MAX_SCALE)
+            };
             let check = check_solution(
                 &rdata,
                 cal,

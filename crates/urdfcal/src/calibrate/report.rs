@@ -381,8 +381,11 @@ impl CalibrationReport {
                 .lm
                 .as_ref()
                 .and_then(|l| l.refit.as_ref())
-                .map(|r| r.fixed.iter().map(|&i| name(i)).collect())
-                .unwrap_or_default(),
+                .map(|r| r.fixed.iter().map(|&i| name(i)).collect::<Vec<_>>())
+                .unwrap_or_default()
+                .into_iter()
+                .chain(cal.lm.iter().flat_map(|l| l.held.iter().cloned()))
+                .collect(),
             weak: cal.weak.clone(),
             unseen: sel.unseen.as_ref().map(|u| u.message()),
         });

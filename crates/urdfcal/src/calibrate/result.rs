@@ -197,6 +197,11 @@ pub struct LmSummary {
     /// loop.
     #[serde(default)]
     pub pass_changes: Vec<f64>,
+    /// Parameters a re-linearisation pass's analysis freed that the solution check at
+    /// that pass's solution then held fixed (not determined, or weak); they are also in
+    /// the report's `identifiability.fixed_after_fit`.
+    #[serde(default)]
+    pub held: Vec<String>,
 }
 
 fn one() -> usize {
