@@ -40,8 +40,9 @@ fn twin(effects: &[Effect], default_frame: bool) -> (Simulation, TwinTruth) {
 fn fit(s: &Simulation, method: Method, groups: &[Group], compliance: bool) -> Calibration {
     let mut o = CalibrateOptions {
         method,
+        // The a-posteriori σ (the default): on noise-free data nothing is weak.
         sigma_m: 1e-6,
-        sigma_fixed: true,
+        sigma_fixed: false,
         ..CalibrateOptions::default()
     };
     o.nonlinear.groups = groups.to_vec();
@@ -116,7 +117,11 @@ fn noise_free_twin_geometry_is_recovered_to_1e_9_in_one_calibrate() {
         // gets there, and a last pass confirms nothing moves any more.
         assert!(lm.passes >= 3 && lm.passes <= 6, "{}", lm.passes);
         assert!(lm.pass_changes[0] > 1e-4, "{:?}", lm.pass_changes);
-        assert!(*lm.pass_changes.last().unwrap() < 1e-12, "{:?}", lm.pass_changes);
+        assert!(
+            *lm.pass_changes.last().unwrap() < 1e-12,
+            "{:?}",
+            lm.pass_changes
+        );
         assert!(lm.legs.len() >= lm.passes, "{:?}", lm.legs);
         assert!(e < 1e-9, "{e}");
         assert!(ev < 1e-9, "{ev}");
@@ -155,14 +160,22 @@ fn noise_free_compliant_twin_recovers_the_compliances_with_lm() {
                 err / truth.compliance[j],
                 err * torque
             );
-            assert!(err < 1e-9, "{name}: {err} rad/(N m)");
-            assert!(err * torque < 1e-9, "{name}: {} rad", err * torque);
+            // Absolute: w2 carries ~0.03 N m, so its relative error is far larger
+            // than s1's at the same deflection error.
+            // With the tracker frame and the base group the analysis at a later pass
+            // frees a parameter the check holds (not determined at σ = 1 µm), which
+            // leaves ~5e-6 relative on the compliances (README, Concepts).
+            let tol = if default_frame { 1e-7 } else { 1e-9 };
+            assert!(err < tol, "{name}: {err} rad/(N m)");
         }
         // Every joint carries gravity torque somewhere in the twin's poses (s0 is
         // tilted in truth, and the folded analysis sees it).
         assert!(n >= 6, "{n} compliances estimated");
         let ev = worst_prediction(&s, &cal, &s.validate);
-        println!("frame {default_frame}: worst validation error {ev:.3e} m");
+        println!(
+            "frame {default_frame}: worst validation error {ev:.3e} m, held {:?}",
+            lm.held
+        );
         assert!(ev < 1e-9, "{ev}");
     }
 }

@@ -114,7 +114,7 @@ fn user_covariance(
 /// Re-linearises `fit` (see the module docs) over `candidates`, holding `after_fit` (the
 /// solution check's fixes) fixed; appends one `relinearised` leg per pass to `legs`.
 /// A parameter a pass's analysis frees that the first fit did not estimate goes
-/// through the solution check at that pass's solution (the weak rule's a-posteriori σ
+/// through the solution check at that pass's solution, when that pass converged (the weak rule's a-posteriori σ
 /// that pass's, unless `sigma_fixed`); if the check fixes it, the pass is repeated
 /// without it.
 #[allow(clippy::too_many_arguments)]
@@ -139,11 +139,13 @@ pub(super) fn relinearise(
     };
     let first_kept = fit.kept.clone();
     let mut after_fit = after_fit.to_vec();
-    let on_rotation = data.params.priors().iter().any(|p| {
-        (0..layout.n_joints).any(|j| (layout.dphi(j)..layout.dphi(j) + 3).contains(&p.0))
-    });
+    let on_rotation =
+        data.params.priors().iter().any(|p| {
+            (0..layout.n_joints).any(|j| (layout.dphi(j)..layout.dphi(j) + 3).contains(&p.0))
+        });
+    let first_converged = fit.rep.termination.converged();
     while out.passes < MAX_PASSES
-        && fit.rep.termination.converged()
+        && first_converged
         && !on_rotation
         && folding_matters(layout, &fit.params, &fit.kept)
     {
@@ -176,7 +178,7 @@ pub(super) fn relinearise(
         }
         let (mut p, mut rep) = lm_fit(&rdata, &start, &kept, nl, nl.max_iterations)?;
         legs.push(leg("relinearised", &rep));
-        if kept.iter().any(|i| !first_kept.contains(i)) {
+        if rep.termination.converged() && kept.iter().any(|i| !first_kept.contains(i)) {
             let dof = rep.rows.saturating_sub(rep.rank);
             let scale = (2.0 * rep.cost / dof as f64).sqrt();
             let sigma_scale = if sigma_fixed || dof == 0 || !scale.is_finite() {
@@ -184,15 +186,8 @@ pub(super) fn relinearise(
             } else {
                 scale.min(WEAK_MAX_SCALE)
             };
-            let check = check_solution(
-                &rdata,
-                cal,
-                &p,
-                &kept,
-                rep.rank_deficient,
-                sigma_scale,
-                nl,
-            )?;
+            let check =
+                check_solution(&rdata, cal, &p, &kept, rep.rank_deficient, sigma_scale, nl)?;
             let held: Vec<usize> = check
                 .fixed
                 .iter()
@@ -234,8 +229,7 @@ pub(super) fn relinearise(
             rep,
         };
         out.selection = Some(sel);
-        if change <= STEP_TOL * scale || previous_cost - fit.rep.cost <= COST_TOL * previous_cost
-        {
+        if change <= STEP_TOL * scale || previous_cost - fit.rep.cost <= COST_TOL * previous_cost {
             break;
         }
     }

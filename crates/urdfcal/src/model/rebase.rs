@@ -32,7 +32,11 @@ use crate::urdf::rpy::rpy_nearest;
 /// # Panics
 /// If `params` is not of `chain`'s layout.
 pub(crate) fn rebase(chain: &Chain, params: &Params) -> (Chain, Params) {
-    assert_eq!(params.layout(), chain.layout(), "parameters of another chain");
+    assert_eq!(
+        params.layout(),
+        chain.layout(),
+        "parameters of another chain"
+    );
     let mut rebased = chain.clone();
     let mut p = params.clone();
     for (j, joint) in rebased.joints.iter_mut().enumerate() {
@@ -82,7 +86,10 @@ mod tests {
         let mut p = chain.nominal_params(Vector3::new(0.01, -0.02, 0.15));
         for j in 0..chain.dof() {
             let s = j as f64;
-            p.set_dphi(j, &Vector3::new(0.03 - 0.01 * s, 0.02 * s.sin(), -0.025 + 0.004 * s));
+            p.set_dphi(
+                j,
+                &Vector3::new(0.03 - 0.01 * s, 0.02 * s.sin(), -0.025 + 0.004 * s),
+            );
             let t = p.origin(j) + Vector3::new(1e-3 * s, -2e-3, 5e-4 * s);
             p.set_origin(j, &t);
             let o = p.layout().offset(j);
@@ -134,7 +141,11 @@ mod tests {
             minus.set_dphi(1, &d);
             let num = (to_user(&chain, &rc, &plus).dphi(1) - to_user(&chain, &rc, &minus).dphi(1))
                 / (2.0 * h);
-            assert!((num - jac.column(k)).norm() < 1e-8, "{num} vs {}", jac.column(k));
+            assert!(
+                (num - jac.column(k)).norm() < 1e-8,
+                "{num} vs {}",
+                jac.column(k)
+            );
         }
     }
 }
