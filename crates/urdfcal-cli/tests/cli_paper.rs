@@ -21,6 +21,8 @@ mod errors;
 mod fixture;
 #[path = "cli_paper/params.rs"]
 mod params;
+#[path = "cli_paper/relin.rs"]
+mod relin;
 #[path = "cli_paper/simulate.rs"]
 mod simulate;
 #[path = "cli_paper/twin.rs"]
