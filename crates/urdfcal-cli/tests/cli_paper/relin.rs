@@ -9,7 +9,13 @@ fn one_calibrate_recovers_the_noise_free_twin_with_large_orientation_errors() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
     urdfcal()
-        .args(["simulate", "--scenario", "paper-experiment", "--effects", "none"])
+        .args([
+            "simulate",
+            "--scenario",
+            "paper-experiment",
+            "--effects",
+            "none",
+        ])
         .args(["--tracker-frame", "0,0,0,0,0,0", "--out"])
         .arg(d)
         .assert()

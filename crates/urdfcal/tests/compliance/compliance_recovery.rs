@@ -215,8 +215,23 @@ fn lm_recovers_compliance_and_geometry_noise_free() {
         "all but the vertical s0 (and w2, nearly torque-free)"
     );
     assert!(ec < 1e-9 && ep < 1e-9 && eo < 1e-9);
-    // The vertical joint's compliance is fixed, with the reason in words.
-    let sel = cal.identifiability.as_ref().unwrap();
+    // The vertical joint's compliance is fixed by the analysis at the start vector,
+    // with the reason in words. (The fit's re-linearisation decides again at the folded
+    // estimate, where s0 is tilted by the truth's few mrad: there it is estimated, at
+    // its true 0.)
+    let at_start = urdfcal::calibrate::identifiability(
+        &s.chain,
+        &s.nominal,
+        &poses,
+        &[],
+        &options(&s, Method::Lm, &GEOMETRY_AND_COMPLIANCE, 1e-4),
+    )
+    .unwrap();
+    let s0_slot = s.chain.layout().compliance(0);
+    assert!(cal.lm.as_ref().unwrap().passes > 1);
+    assert!(cal.estimated.contains(&s0_slot));
+    assert!(cal.params[s0_slot].abs() < 1e-9, "{}", cal.params[s0_slot]);
+    let sel = &at_start;
     let s0 = sel
         .report
         .fixed
@@ -248,12 +263,9 @@ fn lm_recovers_compliance_and_geometry_noise_free() {
     let s1 = &c.joints[1];
     assert_eq!(s1.joint, "left_s1");
     assert!((s1.stiffness.unwrap() - 1.0 / BAXTER_C[1]).abs() < 1e-3);
-    assert!(c.joints[0]
-        .fixed_reason
-        .as_deref()
-        .unwrap()
-        .contains("no gravity torque"));
-    assert!(!c.joints[0].estimated);
+    // s0: estimated at the folded point (above), so no fixed reason in the file.
+    assert!(c.joints[0].fixed_reason.is_none());
+    assert!(c.joints[0].estimated);
     assert!(rep.identify.as_ref().unwrap().after.vs_measured.mean_m < 1e-10);
 }
 
