@@ -50,6 +50,10 @@ pub const STEP_TOL: f64 = 1e-12;
 /// A pass that lowers the cost by no more than this fraction ends the re-linearisation.
 pub const COST_TOL: f64 = 1e-12;
 
+/// A fixed orientation-error coordinate that a pass moves by at most this (rad) is
+/// rounding, not the second-order change of a symmetry: it keeps its value.
+pub const ROUNDING: f64 = 1e-13;
+
 /// A fit: the full parameters (user's coordinates), the estimated slots, LM's report
 /// (its covariance in the user's coordinates).
 pub(super) struct Fit {
@@ -218,7 +222,16 @@ pub(super) fn relinearise(
             .fold(0.0, f64::max);
         let scale = kept.iter().map(|&i| p[i].abs()).fold(1.0, f64::max);
         out.changes.push(change);
-        let user = to_user(data.chain, &chain, &p);
+        let mut user = to_user(data.chain, &chain, &p);
+        // A fixed rotation coordinate the fold moved by no more than rounding (the rpy
+        // round trip, the logarithm) keeps its previous value exactly.
+        for j in 0..layout.n_joints {
+            for i in layout.dphi(j)..layout.dphi(j) + 3 {
+                if !kept.contains(&i) && (user[i] - fit.params[i]).abs() <= ROUNDING {
+                    user[i] = fit.params[i];
+                }
+            }
+        }
         if let Some(c) = rep.covariance.as_mut() {
             *c = user_covariance(layout, &user, &p, &kept, c);
         }
