@@ -11,7 +11,9 @@
 //! ([`crate::model::rebase`]: each joint's nominal rotation becomes `R(rpy)·Exp(dphi)`,
 //! its orientation error 0; translations, offsets, base, tool and compliances are
 //! additive and keep their values), the identifiability analysis is repeated there over
-//! the same candidates (with the parameters the solution check fixed held fixed), and
+//! the same candidates (with the parameters the solution check fixed held fixed; one it
+//! newly frees but finds near-unidentifiable is held, and the pass repeated, unless the
+//! pass fits the data to [`EXACT_SCALE`] of σ), and
 //! LM is run again from the folded point with the full iteration budget. A pass ends the
 //! loop when it changed no estimated parameter by more than [`STEP_TOL`] (m, rad; times
 //! the largest parameter when that exceeds 1), or lowered the cost by no more than
@@ -50,6 +52,10 @@ pub const STEP_TOL: f64 = 1e-12;
 /// A pass that lowers the cost by no more than this fraction ends the re-linearisation.
 pub const COST_TOL: f64 = 1e-12;
 
+/// Residual scale (in units of the stated σ) below which a pass fits the data exactly
+/// enough to keep a newly freed near-unidentifiable parameter.
+pub const EXACT_SCALE: f64 = 1e-3;
+
 /// A fixed orientation-error coordinate that a pass moves by at most this (rad) is
 /// rounding, not the second-order change of a symmetry: it keeps its value.
 pub const ROUNDING: f64 = 1e-13;
@@ -70,8 +76,8 @@ pub(super) struct Passes {
     pub passes: usize,
     /// Largest change of an estimated parameter in each pass after the first (SI).
     pub changes: Vec<f64>,
-    /// Parameters a pass's analysis freed that its solution check then held fixed
-    /// (undetermined or weak there).
+    /// Parameters a pass's analysis freed that it found near-unidentifiable, or that
+    /// the solution check then held fixed (undetermined or weak there).
     pub held: Vec<usize>,
     /// The weak ones of `held`.
     pub weak: Vec<WeakParam>,
@@ -160,16 +166,33 @@ pub(super) fn relinearise(
             priors: AxisPriors::new(&chain, data.priors.priors()),
             params: data.params.clone(),
         };
+        // The analysis at the folded point. A parameter it newly frees (the first fit
+        // did not estimate it) but finds near-unidentifiable (a tool point just off
+        // w2's axis in noise) is kept only if this pass, converged, fits the data to
+        // [`EXACT_SCALE`] of σ (or did not converge: the next pass decides); else it is
+        // held and the pass repeated without it.
+        let cands: Vec<usize> = candidates
+            .iter()
+            .copied()
+            .filter(|i| !out.held.contains(i))
+            .collect();
         let sel = select_on_data(
             &chain,
             registry,
-            &analysis_point(&chain, &start, candidates),
-            candidates,
+            &analysis_point(&chain, &start, &cands),
+            &cands,
             &rdata.points,
             &rdata.priors,
             &rdata.params,
             &ident_options(nl),
         )?;
+        let near: Vec<usize> = sel
+            .report
+            .near_unidentifiable
+            .iter()
+            .filter_map(|n| registry.index_of(&n.name))
+            .filter(|i| !first_kept.contains(i) && sel.kept.contains(i))
+            .collect();
         let sel = explain_fixed(&chain, sel);
         let mut kept: Vec<usize> = sel
             .kept
@@ -182,6 +205,17 @@ pub(super) fn relinearise(
         }
         let (mut p, mut rep) = lm_fit(&rdata, &start, &kept, nl, nl.max_iterations)?;
         legs.push(leg("relinearised", &rep));
+        if !near.is_empty() && rep.termination.converged() {
+            let dof = rep.rows.saturating_sub(rep.rank).max(1);
+            let scale = (2.0 * rep.cost / dof as f64).sqrt();
+            if !(scale <= EXACT_SCALE) {
+                out.held.extend(&near);
+                after_fit.extend(&near);
+                out.passes += 1;
+                out.changes.push(0.0);
+                continue;
+            }
+        }
         if rep.termination.converged() && kept.iter().any(|i| !first_kept.contains(i)) {
             let dof = rep.rows.saturating_sub(rep.rank);
             let scale = (2.0 * rep.cost / dof as f64).sqrt();
