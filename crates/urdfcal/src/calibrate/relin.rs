@@ -208,7 +208,7 @@ pub(super) fn relinearise(
         if !near.is_empty() && rep.termination.converged() {
             let dof = rep.rows.saturating_sub(rep.rank).max(1);
             let scale = (2.0 * rep.cost / dof as f64).sqrt();
-            if !(scale <= EXACT_SCALE) {
+            if scale.is_nan() || scale > EXACT_SCALE {
                 out.held.extend(&near);
                 after_fit.extend(&near);
                 out.passes += 1;
