@@ -168,9 +168,8 @@ pub(super) fn relinearise(
         };
         // The analysis at the folded point. A parameter it newly frees (the first fit
         // did not estimate it) but finds near-unidentifiable (a tool point just off
-        // w2's axis in noise) is kept only if this pass, converged, fits the data to
-        // [`EXACT_SCALE`] of σ (or did not converge: the next pass decides); else it is
-        // held and the pass repeated without it.
+        // w2's axis in noise) is kept only if this pass then fits the data to
+        // [`EXACT_SCALE`] of σ; else it is held and the pass repeated without it.
         let cands: Vec<usize> = candidates
             .iter()
             .copied()
@@ -205,7 +204,7 @@ pub(super) fn relinearise(
         }
         let (mut p, mut rep) = lm_fit(&rdata, &start, &kept, nl, nl.max_iterations)?;
         legs.push(leg("relinearised", &rep));
-        if !near.is_empty() && rep.termination.converged() {
+        if !near.is_empty() {
             let dof = rep.rows.saturating_sub(rep.rank).max(1);
             let scale = (2.0 * rep.cost / dof as f64).sqrt();
             if scale.is_nan() || scale > EXACT_SCALE {
