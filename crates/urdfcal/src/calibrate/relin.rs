@@ -23,6 +23,9 @@
 //! errors relative to the user's nominal rpy): a rotation coordinate the analysis fixed
 //! then changes by the second-order amount the symmetry needs.
 //!
+//! A pass whose LM does not converge is discarded (its leg stays in the summary) and
+//! ends the loop: the result is the last converged fit.
+//!
 //! **When not.** No pass runs when the first fit did not converge, when no joint with a
 //! nonzero orientation error has one of its three `dphi` fixed (folding changes nothing
 //! then: translations and offsets are linear, a fully free rotation is only
@@ -247,6 +250,11 @@ pub(super) fn relinearise(
                 (p, rep) = lm_fit(&rdata, &start, &kept, nl, nl.max_iterations)?;
                 legs.push(leg("relinearised", &rep));
             }
+        }
+        // A pass that does not converge (a near-symmetry the folded analysis left free)
+        // is discarded: the last converged fit stands.
+        if !rep.termination.converged() {
+            break;
         }
         out.passes += 1;
         let change = kept
