@@ -86,6 +86,12 @@ pub(super) struct Passes {
     pub weak: Vec<WeakParam>,
 }
 
+/// `√(2 cost / (rows − rank))`: the residuals' scale in units of the stated σ.
+fn scale_of(rep: &LmReport) -> f64 {
+    let dof = rep.rows.saturating_sub(rep.rank).max(1);
+    (2.0 * rep.cost / dof as f64).sqrt()
+}
+
 /// Whether folding `params` into the nominal frames would change a fit of `kept`: some
 /// joint has a nonzero orientation error and one of its `dphi` slots is not estimated.
 fn folding_matters(layout: Layout, params: &Params, kept: &[usize]) -> bool {
@@ -196,6 +202,12 @@ pub(super) fn relinearise(
             .filter(|i| !first_kept.contains(i) && sel.kept.contains(i))
             .collect();
         let sel = explain_fixed(&chain, sel);
+        // Not worth a trial when the fit being folded is not exact itself.
+        if !near.is_empty() && (scale_of(&fit.rep).is_nan() || scale_of(&fit.rep) > EXACT_SCALE) {
+            out.held.extend(&near);
+            after_fit.extend(&near);
+            continue;
+        }
         let mut kept: Vec<usize> = sel
             .kept
             .iter()
@@ -208,8 +220,7 @@ pub(super) fn relinearise(
         let (mut p, mut rep) = lm_fit(&rdata, &start, &kept, nl, nl.max_iterations)?;
         legs.push(leg("relinearised", &rep));
         if !near.is_empty() {
-            let dof = rep.rows.saturating_sub(rep.rank).max(1);
-            let scale = (2.0 * rep.cost / dof as f64).sqrt();
+            let scale = scale_of(&rep);
             if scale.is_nan() || scale > EXACT_SCALE {
                 out.held.extend(&near);
                 after_fit.extend(&near);
