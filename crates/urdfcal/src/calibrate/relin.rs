@@ -55,6 +55,9 @@ pub const STEP_TOL: f64 = 1e-12;
 /// A pass that lowers the cost by no more than this fraction ends the re-linearisation.
 pub const COST_TOL: f64 = 1e-12;
 
+/// Iterations of a trial pass (one that frees a near-unidentifiable parameter).
+pub const TRIAL_ITERATIONS: usize = 30;
+
 /// Residual scale (in units of the stated σ) below which a pass fits the data exactly
 /// enough to keep a newly freed near-unidentifiable parameter.
 pub const EXACT_SCALE: f64 = 1e-3;
@@ -202,12 +205,6 @@ pub(super) fn relinearise(
             .filter(|i| !first_kept.contains(i) && sel.kept.contains(i))
             .collect();
         let sel = explain_fixed(&chain, sel);
-        // Not worth a trial when the fit being folded is not exact itself.
-        if !near.is_empty() && (scale_of(&fit.rep).is_nan() || scale_of(&fit.rep) > EXACT_SCALE) {
-            out.held.extend(&near);
-            after_fit.extend(&near);
-            continue;
-        }
         let mut kept: Vec<usize> = sel
             .kept
             .iter()
@@ -217,7 +214,13 @@ pub(super) fn relinearise(
         if kept.is_empty() {
             break;
         }
-        let (mut p, mut rep) = lm_fit(&rdata, &start, &kept, nl, nl.max_iterations)?;
+        // With such a parameter the pass is a trial of at most TRIAL_ITERATIONS.
+        let budget = if near.is_empty() {
+            nl.max_iterations
+        } else {
+            nl.max_iterations.min(TRIAL_ITERATIONS)
+        };
+        let (mut p, mut rep) = lm_fit(&rdata, &start, &kept, nl, budget)?;
         legs.push(leg("relinearised", &rep));
         if !near.is_empty() {
             let scale = scale_of(&rep);
