@@ -157,7 +157,19 @@ pub fn run(a: Args) -> CliResult {
     }
     let (bound, lm_bound) = (c.bound, c.nonlinear_bound);
     let full_bound = match (&truth, twin) {
-        (Some(t), Some(tw)) => full_bound(&r, &t.params, tw, &c, &poses, &validate, sigma)?,
+        (Some(t), Some(tw)) => urdfcal::calibrate::twin_study::twin_full_bound(
+            &r.urdf,
+            &r.chain,
+            &t.params,
+            &tw.variance,
+            &tw.compliance,
+            tw.gravity,
+            &c,
+            &poses,
+            &validate,
+            sigma,
+        )
+        .map_err(|e| CliError::input(format!("the full model's bound: {e}")))?,
         _ => None,
     };
     // The noise floor of the validation poses, each with its σ (the file's, else
@@ -312,64 +324,6 @@ pub fn run(a: Args) -> CliResult {
         eprintln!("note: {f}");
     }
     all_failed(&c)
-}
-
-/// The full model's bound on the twin ([`urdfcal::report::full_model`]): the geometry
-/// the first `lm` estimated plus the compliance of every joint that carries gravity
-/// torque (when the twin simulated compliance), with the twin's joint-side noise.
-fn full_bound(
-    robot: &crate::common::Robot,
-    truth: &urdfcal::model::Params,
-    twin: &super::twin_truth::TwinPart,
-    c: &urdfcal::calibrate::compare::Comparison,
-    identify: &urdfcal::data::PoseSet,
-    validate: &urdfcal::data::PoseSet,
-    sigma: f64,
-) -> CliResult<Option<urdfcal::report::Bound>> {
-    use urdfcal::calibrate::Method;
-    let Some(kept) = c
-        .methods
-        .iter()
-        .filter_map(|m| m.result.as_ref().ok())
-        .find(|(cal, _)| cal.method == Method::Lm)
-        .map(|(cal, _)| cal.estimated.clone())
-    else {
-        return Ok(None);
-    };
-    let chain = &robot.chain;
-    let masses = urdfcal::model::MassModel::new(&robot.urdf, chain)
-        .map_err(|e| CliError::input(format!("--urdf: {e}")))?;
-    let mut g = masses
-        .at(chain, truth.as_slice(), twin.gravity, None)
-        .map_err(|e| CliError::input(format!("--truth: {e}")))?;
-    // A joint that carries no gravity torque on these poses has no compliance to see.
-    let mut tau = vec![0.0; chain.dof()];
-    let mut carries = vec![false; chain.dof()];
-    for i in 0..identify.len() {
-        g.torques(identify.joints(i), &mut tau);
-        for (c, t) in carries.iter_mut().zip(&tau) {
-            *c |= t.abs() > 1e-6;
-        }
-    }
-    let compliance: Vec<bool> = carries
-        .iter()
-        .zip(&twin.compliance)
-        .map(|(&c, &v)| c && v > 0.0)
-        .collect();
-    let side = urdfcal::report::JointSide {
-        variance: &twin.variance,
-        compliance: &compliance,
-    };
-    Ok(urdfcal::report::full_model_bound(
-        chain,
-        truth,
-        &kept,
-        &side,
-        &mut |q, out| g.torques(q, out),
-        identify,
-        validate,
-        sigma,
-    ))
 }
 
 /// A comparison in which no method produced a result is a failure (exit 2), with the

@@ -19,9 +19,15 @@ pub struct Args {
     tool: ToolArgs,
     #[command(flatten)]
     sim: SimArgs,
-    /// Number of seeded trials (seeds seed, seed+1, ...), run in parallel.
-    #[arg(long, default_value_t = 100)]
-    trials: usize,
+    /// Number of seeded trials (seeds seed, seed+1, ...), run in parallel. Default 100;
+    /// with --effects-table 3 (per row of the table).
+    #[arg(long, value_name = "N")]
+    trials: Option<usize>,
+    /// paper-experiment: the table of what each effect costs: the twin with every
+    /// effect, with all but one, with one alone and with none (mean validation error
+    /// against the truth over the --trials seeds of each row).
+    #[arg(long)]
+    effects_table: bool,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -34,18 +40,24 @@ pub struct Args {
     markdown: Option<PathBuf>,
 }
 
+mod twin;
+
 pub fn run(a: Args) -> CliResult {
-    if a.trials == 0 {
+    let default = if a.effects_table { 3 } else { 100 };
+    let trials = a.trials.unwrap_or(default);
+    if trials == 0 {
         return Err(CliError::input("--trials must be at least 1, got 0"));
     }
     if a.sim.scenario == ScenarioKind::PaperExperiment {
-        // The twin's study over seeds compares compliance models, which the estimators
-        // do not have yet (issue 9 item 5).
+        return twin::run(&a, trials);
+    }
+    if a.effects_table {
         return Err(CliError::with_hint(
-            "study does not run the paper-experiment twin yet",
-            "simulate it per seed (urdfcal simulate --scenario paper-experiment --seed N) and run compare on each",
+            "--effects-table applies to --scenario paper-experiment only",
+            "add --scenario paper-experiment (the twin's effects)",
         ));
     }
+    let trials_n = trials;
     Files::new()
         .input("--urdf", a.robot.urdf.as_deref())
         .output("--html", a.html.as_deref())
@@ -58,7 +70,7 @@ pub fn run(a: Args) -> CliResult {
     let methods = all_methods(sigma);
     // Check the set-up once, with a clear error, before starting the trials.
     let _ = a.sim.run(&a.robot, &a.tool)?;
-    let bar = crate::progress::bar(a.trials, "trials");
+    let bar = crate::progress::bar(trials_n, "trials");
     let scenario = a.sim.scenario();
     let urdf = a.robot.load_urdf()?;
     let (base, tip) = a.robot.chain_ends(&urdf)?;
@@ -76,7 +88,7 @@ pub fn run(a: Args) -> CliResult {
         }
         .map(|r| sim::twin::with_tracker_frame(r, &frame_xyz, &frame_rpy))
     };
-    let trials = run_trials(robot, &opts, &methods, a.sim.seed, a.trials, || bar.inc(1))?;
+    let trials = run_trials(robot, &opts, &methods, a.sim.seed, trials_n, || bar.inc(1))?;
     bar.finish_and_clear();
     all_failed(
         trials
@@ -88,10 +100,10 @@ pub fn run(a: Args) -> CliResult {
     if a.html.is_some() || a.markdown.is_some() {
         let subtitle = format!(
             "{} trials of scenario {} (seeds {}..{}), {} + {} poses, noise {} mm per axis",
-            a.trials,
+            trials_n,
             a.sim.scenario,
             a.sim.seed,
-            a.sim.seed + a.trials as u64 - 1,
+            a.sim.seed + trials_n as u64 - 1,
             opts.n_identify,
             opts.n_validate,
             a.sim.noise_mm
@@ -135,7 +147,7 @@ pub fn run(a: Args) -> CliResult {
     if a.json {
         let out = json!({
             "scenario": a.sim.scenario.as_str(),
-            "trials": a.trials,
+            "trials": trials_n,
             "seed": a.sim.seed,
             "noise_m": sigma,
             "noise_floor_mean_m": noise_floor_mean(sigma),
@@ -151,10 +163,10 @@ pub fn run(a: Args) -> CliResult {
     }
     println!(
         "{} trials of scenario {} (seeds {}..{}), {} + {} poses, noise {} mm per axis",
-        a.trials,
+        trials_n,
         a.sim.scenario,
         a.sim.seed,
-        a.sim.seed + a.trials as u64 - 1,
+        a.sim.seed + trials_n as u64 - 1,
         opts.n_identify,
         opts.n_validate,
         a.sim.noise_mm
@@ -288,6 +300,11 @@ pub fn summarise(trials: &[Trial]) -> Vec<Row> {
 }
 
 pub fn render(rows: &[Row], sigma: f64) -> String {
+    render_with_floor(rows, noise_floor_mean(sigma))
+}
+
+/// [`render`] with the noise floor given (the twin's poses each have their σ).
+pub fn render_with_floor(rows: &[Row], floor_m: f64) -> String {
     let mm = |x: f64| format!("{:.3}", x * 1e3);
     let mut t = Table::new([
         "validation mean error [mm]",
@@ -327,7 +344,7 @@ pub fn render(rows: &[Row], sigma: f64) -> String {
     format!(
         "{}noise floor (perfect model vs measurements): {} mm\n{reasons}",
         t.render(),
-        mm(noise_floor_mean(sigma))
+        mm(floor_m)
     )
 }
 

@@ -48,6 +48,7 @@ mod run;
 pub mod select;
 pub mod study;
 pub mod twin;
+pub mod twin_study;
 pub mod verdict;
 
 pub use crate::axis::{JointAxis, SweepFit};
