@@ -228,6 +228,7 @@ fn catalogue_simulate_demo_study() {
     run_table(f.path(), cases::simulate());
     run_table(f.path(), cases::demo());
     run_table(f.path(), cases::study());
+    run_table(f.path(), cases::study_twin());
 }
 
 #[test]

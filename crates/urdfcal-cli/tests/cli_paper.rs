@@ -25,3 +25,5 @@ mod params;
 mod simulate;
 #[path = "cli_paper/twin.rs"]
 mod twin;
+#[path = "cli_paper/twin_study.rs"]
+mod twin_study;

@@ -35,6 +35,19 @@ pub struct Args {
     /// are run and printed next to the paper's figures, with the full model's bound.
     #[arg(long, value_name = "truth.json")]
     truth: Option<PathBuf>,
+    /// A `calibrate` report: a row for that prior calibration on the validation poses
+    /// (with its joint compliances, when it has them), next to the methods. On the URDF
+    /// it was made for every estimate applies, on the URDF calibrate wrote its tool
+    /// point and base frame (as `validate --report`).
+    #[arg(long, value_name = "R.json")]
+    report: Option<PathBuf>,
+    /// Use a --report made for another URDF or chain (by its fingerprints) anyway.
+    #[arg(long)]
+    force: bool,
+    /// (for the --report row, or the nominal model's without --report; default: the
+    /// --report's compliances, when it has them)
+    #[command(flatten)]
+    compliance: crate::cmd::compliance::ApplyComplianceArgs,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -56,6 +69,8 @@ pub fn run(a: Args) -> CliResult {
         .input("--validate", Some(&a.validate))
         .input("--sweeps", a.sweeps.as_deref())
         .input("--truth", a.truth.as_deref())
+        .input("--report", a.report.as_deref())
+        .input("--compliance", a.compliance.compliance.as_deref())
         .output("--markdown", a.markdown.as_deref())
         .output("--html", a.html.as_deref())
         .check()?;
@@ -84,6 +99,7 @@ pub fn run(a: Args) -> CliResult {
         .as_ref()
         .map(|p| super::twin_truth::read(p, chain))
         .transpose()?;
+    let prior = prior_row(&a, &r, chain, &nominal, &validate)?;
     let twin = truth.as_ref().and_then(|t| t.twin.as_ref());
     // On the twin: the paper's Table 6 rows (and their figures), then urdfcal's.
     // ... with the joint compliances of the URDF's masses under the default gravity.
@@ -154,6 +170,9 @@ pub fn run(a: Args) -> CliResult {
             Ok((_, s)) => (m.name.clone(), Ok(s.vs_measured), s.vs_truth),
             Err(e) => (m.name.clone(), Err(e.to_string()), None),
         });
+    }
+    if let Some((name, s)) = &prior {
+        rows.push((name.clone(), Ok(s.vs_measured), s.vs_truth));
     }
     let (bound, lm_bound) = (c.bound, c.nonlinear_bound);
     let full_bound = match (&truth, twin) {
@@ -245,6 +264,13 @@ pub fn run(a: Args) -> CliResult {
             "bound_lm_parameters": lm_bound,
             "bound_full_model": full_bound,
             "twin": twin.is_some(),
+            "prior_calibration": prior.as_ref().map(|(name, s)| json!({
+                "name": name,
+                "report": a.report.as_ref().map(|p| p.display().to_string()),
+                "compliance": a.compliance.compliance.as_ref().map(|p| p.display().to_string()),
+                "vs_measured": s.vs_measured,
+                "vs_truth": s.vs_truth,
+            })),
             "methods": rows.iter().map(|(n, s, t)| json!({
                 "name": n,
                 "vs_measured": s.as_ref().ok(),
@@ -324,6 +350,50 @@ pub fn run(a: Args) -> CliResult {
         eprintln!("note: {f}");
     }
     all_failed(&c)
+}
+
+/// The row of a prior calibration (`--report`, `--compliance`) on the validation poses:
+/// its label and errors (against the truth where the poses have it); `None` without
+/// either flag. The model is `validate --report`'s ([`super::validate::report_model`],
+/// [`super::compliance::deflect`]).
+fn prior_row(
+    a: &Args,
+    r: &crate::common::Robot,
+    chain: &urdfcal::model::Chain,
+    nominal: &urdfcal::model::Params,
+    validate: &urdfcal::data::PoseSet,
+) -> CliResult<Option<(String, urdfcal::report::ErrorSummary)>> {
+    if a.report.is_none() && a.compliance.compliance.is_none() {
+        return Ok(None);
+    }
+    let (mut params, report_compliance) = match &a.report {
+        Some(p) => super::validate::report_model(p, r, chain, a.force)?,
+        None => (nominal.clone(), None),
+    };
+    let poses = super::compliance::deflect(
+        &a.compliance,
+        report_compliance.as_ref().zip(a.report.as_deref()),
+        &r.urdf,
+        chain,
+        &mut params,
+        validate.clone(),
+    )?;
+    let s = urdfcal::report::PoseErrors::of(&chain.kinematics(params.as_slice()), &poses).summary();
+    let file = |p: &std::path::Path| {
+        p.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| p.display().to_string())
+    };
+    let mut name = match &a.report {
+        Some(p) => format!("prior calibration ({})", file(p)),
+        None => "nominal model".to_string(),
+    };
+    if let Some(c) = &a.compliance.compliance {
+        name.push_str(&format!(" + compliance ({})", file(c)));
+    } else if report_compliance.is_some() {
+        name.push_str(" + its compliance");
+    }
+    Ok(Some((name, s)))
 }
 
 /// A comparison in which no method produced a result is a failure (exit 2), with the

@@ -85,10 +85,9 @@ pub fn run(a: Args) -> CliResult {
                 "give the tool point either with --tool or through --report, not both",
             ));
         }
-        let report = read_report(rep)?;
-        check_report(&report, rep, &r, a.force)?;
-        params = report.frames_on(chain);
-        report_compliance = report.compliance.clone();
+        let (p, c) = report_model(rep, &r, chain, a.force)?;
+        params = p;
+        report_compliance = c;
     }
     let poses = crate::cmd::compliance::deflect(
         &a.compliance,
@@ -156,6 +155,35 @@ pub fn run(a: Args) -> CliResult {
     );
     crate::targets::print_per_target(&kin, &poses, &errs);
     Ok(())
+}
+
+/// The model of the report at `path` on `chain` (of robot `r`), checked against `r`
+/// ([`check_report`]; `force` as `--force`), and the report's compliances: on the URDF
+/// the report was made for (its nominal, by the fingerprint) every estimate applies
+/// ([`CalibrationReport::calibrated_on`]); on the URDF `calibrate` wrote (or without
+/// fingerprints) its tool point and base frame ([`CalibrationReport::frames_on`]).
+pub fn report_model(
+    path: &Path,
+    r: &Robot,
+    chain: &urdfcal::model::Chain,
+    force: bool,
+) -> CliResult<(
+    urdfcal::model::Params,
+    Option<urdfcal::calibrate::compliance::ComplianceFile>,
+)> {
+    let report = read_report(path)?;
+    check_report(&report, path, r, force)?;
+    let f = urdfcal::calibrate::fingerprint::fingerprint(r.urdf.source().as_bytes());
+    let on_nominal = report
+        .fingerprint
+        .as_ref()
+        .is_some_and(|p| p.nominal_urdf == f && p.calibrated_urdf.as_deref() != Some(&f));
+    let params = if on_nominal {
+        report.calibrated_on(chain)
+    } else {
+        report.frames_on(chain)
+    };
+    Ok((params, report.compliance.clone()))
 }
 
 /// A report made for another chain or URDF than `r` is refused (exit 2) unless `force`:

@@ -512,6 +512,109 @@ pub fn compare() -> Vec<Case> {
             2,
             &["nodir/c.html", "cannot write"],
         ),
+        case(
+            "--report: a prior calibration's row",
+            "compare {R} --poses identify.csv --validate validate.csv --report r.json",
+            0,
+            &[],
+        )
+        .stdout(&["prior calibration (r.json)"]),
+        case(
+            "--report: a missing file",
+            "compare {R} --poses identify.csv --validate validate.csv --report nothere.json",
+            2,
+            &["nothere.json", "cannot read"],
+        ),
+        case(
+            "--report: a poses file, not a report",
+            "compare {R} --poses identify.csv --validate validate.csv --report identify.csv",
+            2,
+            &["identify.csv:1:1", "hint: pass a report written by `urdfcal calibrate --report`"],
+        ),
+        case(
+            "--report: a truncated report",
+            "compare {R} --poses identify.csv --validate validate.csv --report r_trunc.json",
+            2,
+            &["r_trunc.json:", "truncated"],
+        ),
+        case(
+            "--report made for another chain",
+            "compare --urdf nominal.urdf --tip left_lower_forearm --tool 0,0,0.1 --poses identify.csv --validate validate.csv --report r.json",
+            2,
+            &[
+                "r.json: the report is for the chain base -> left_wrist, not base -> left_lower_forearm",
+                "hint: pass --base base --tip left_wrist",
+                "--force",
+            ],
+        ),
+        case(
+            "--report for another chain with --force: used anyway",
+            "compare --urdf nominal.urdf --tip left_lower_forearm --tool 0,0,0.1 --poses identify.csv --validate validate.csv --report r.json --force",
+            0,
+            &["warning: r.json", "--force: used anyway"],
+        ),
+        case(
+            "--compliance: a report without compliances",
+            "compare {R} --poses identify.csv --validate validate.csv --compliance r.json",
+            2,
+            &["r.json: the report has no compliances", "hint:"],
+        ),
+        case(
+            "--compliance: a missing file",
+            "compare {R} --poses identify.csv --validate validate.csv --compliance nothere.json",
+            2,
+            &["nothere.json", "cannot read"],
+        ),
+        case(
+            "--markdown over --report",
+            "compare {R} --poses identify.csv --validate validate.csv --report r.json --markdown r.json",
+            2,
+            &["--markdown and --report name the same file"],
+        ),
+    ]
+}
+
+pub fn study_twin() -> Vec<Case> {
+    vec![
+        case(
+            "--effects-table on a scenario without effects",
+            "study --trials 1 --effects-table",
+            2,
+            &[
+                "--effects-table applies to --scenario paper-experiment only",
+                "hint:",
+            ],
+        ),
+        case(
+            "--effects-table with --without",
+            "study --scenario paper-experiment --trials 1 --effects-table --without backlash",
+            2,
+            &["--without does not apply with --effects-table", "hint:"],
+        ),
+        case(
+            "--effects-table with --html",
+            "study --scenario paper-experiment --trials 1 --effects-table --html t.html",
+            2,
+            &["--html does not apply with --effects-table"],
+        ),
+        case(
+            "the twin's study with --urdf",
+            "study --scenario paper-experiment --trials 1 --urdf nominal.urdf",
+            2,
+            &["the paper scenarios use the embedded Baxter", "hint:"],
+        ),
+        case(
+            "the twin's study: an unknown effect",
+            "study --scenario paper-experiment --trials 1 --effects compliance,wobble",
+            2,
+            &["--effects", "unknown effect 'wobble'"],
+        ),
+        case(
+            "the twin's study: --trials 0",
+            "study --scenario paper-experiment --trials 0 --effects-table",
+            2,
+            &["--trials must be at least 1, got 0"],
+        ),
     ]
 }
 

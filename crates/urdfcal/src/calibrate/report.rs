@@ -447,4 +447,19 @@ impl CalibrationReport {
         }
         p
     }
+
+    /// The calibrated parameters on the `chain` of the report's *nominal* URDF: every
+    /// parameter of the chain the report lists (by name) at its estimate, over
+    /// [`CalibrationReport::frames_on`]. (On the URDF `calibrate` wrote, whose origins
+    /// hold the corrections already, [`CalibrationReport::frames_on`] is the model.)
+    pub fn calibrated_on(&self, chain: &Chain) -> Params {
+        let mut p = self.frames_on(chain);
+        let reg = crate::params::Registry::new(chain);
+        for (i, param) in reg.params.iter().enumerate() {
+            if let Some(e) = self.parameters.iter().find(|e| e.name == param.name) {
+                p[i] = e.estimate;
+            }
+        }
+        p
+    }
 }

@@ -133,42 +133,63 @@ pub fn sample_sweeps(
         }
         let centre = 0f64.clamp(lo + half, hi - half);
         let child = chain.child_link(j);
-        // A reflector `radius` off the axis (and 50 mm along it), in the child frame.
-        let a = cj.axis.into_inner();
-        let helper = if a.x.abs() < 0.9 {
-            Vector3::x()
-        } else {
-            Vector3::y()
-        };
-        let u = (helper - a * a.dot(&helper)).normalize();
-        let reflector = Point3::from(u * opts.reflector_radius_m + a * 0.05);
+        let reflector = reflector(&cj.axis.into_inner(), opts.reflector_radius_m);
         let mut q: Vec<f64> = ranges.iter().map(|&(lo, hi)| 0f64.clamp(lo, hi)).collect();
-        let mut s = Sweep {
-            joint: cj.name.clone(),
-            target: None,
-            q: Vec::with_capacity(opts.sweep_points * dof),
-            angles: Vec::with_capacity(opts.sweep_points),
-            points: Vec::with_capacity(opts.sweep_points),
-            lines: Vec::with_capacity(opts.sweep_points),
-        };
+        let mut s = empty_sweep(&cj.name, opts.sweep_points, dof);
         for k in 0..opts.sweep_points {
             q[j] = centre - half + k as f64 * opts.sweep_step_rad;
             truth.world_from_links(&q, &mut frames);
             let p = frames[child] * reflector
                 + gauss3(&mut r, opts.tracker_noise_m)
                 + gauss3(&mut r, opts.flex_noise_m);
-            s.q.extend_from_slice(&q);
-            s.angles.push(q[j]);
-            s.points.push(p);
-            s.lines.push(line);
-            line += 1;
+            push_point(&mut s, &q, j, p, &mut line);
         }
         sweeps.push(s);
     }
-    Ok(SweepSet {
+    Ok(sweep_set(chain, sweeps))
+}
+
+/// The reflector of a sweep: `radius` off the joint's `axis` (and 50 mm along it), in
+/// the child frame.
+pub(super) fn reflector(axis: &Vector3<f64>, radius: f64) -> Point3<f64> {
+    let a = axis;
+    let helper = if a.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let u = (helper - a * a.dot(&helper)).normalize();
+    Point3::from(u * radius + a * 0.05)
+}
+
+/// An empty sweep of joint `name` with room for `points` configurations of `dof` joints.
+pub(super) fn empty_sweep(name: &str, points: usize, dof: usize) -> Sweep {
+    Sweep {
+        joint: name.to_string(),
+        target: None,
+        q: Vec::with_capacity(points * dof),
+        angles: Vec::with_capacity(points),
+        points: Vec::with_capacity(points),
+        lines: Vec::with_capacity(points),
+    }
+}
+
+/// Appends one point `p` of a sweep of joint `j` at the recorded joints `q`, on file
+/// line `*line` (then advanced).
+pub(super) fn push_point(s: &mut Sweep, q: &[f64], j: usize, p: Point3<f64>, line: &mut usize) {
+    s.q.extend_from_slice(q);
+    s.angles.push(q[j]);
+    s.points.push(p);
+    s.lines.push(*line);
+    *line += 1;
+}
+
+/// The sweeps of `chain` as the set `sweeps.csv` holds.
+pub(super) fn sweep_set(chain: &Chain, sweeps: Vec<Sweep>) -> SweepSet {
+    SweepSet {
         file: "sweeps.csv".into(),
         joint_names: chain.joint_names().iter().map(|s| s.to_string()).collect(),
         sweeps,
         ignored_columns: vec![],
-    })
+    }
 }

@@ -39,9 +39,9 @@
 //! jitter, tracker noise on poses), so switching one effect off leaves the numbers of
 //! the others unchanged.
 
-use super::sample::{joint_ranges, uniform_joints};
+use super::sample::{empty_sweep, joint_ranges, push_point, reflector, sweep_set, uniform_joints};
 use super::{paper, SimError, SimOptions, SimRobot, Simulation};
-use crate::data::{PoseSet, Sweep, SweepSet};
+use crate::data::{PoseSet, SweepSet};
 use crate::model::{Chain, MassModel, Motion};
 use crate::urdf::write::{patch, OriginEdit};
 use crate::urdf::Urdf;
@@ -571,26 +571,12 @@ fn twin_sweeps(
         }
         let centre = 0f64.clamp(lo + half, hi - half);
         let child = chain.child_link(j);
-        let a = cj.axis.into_inner();
-        let helper = if a.x.abs() < 0.9 {
-            Vector3::x()
-        } else {
-            Vector3::y()
-        };
-        let u = (helper - a * a.dot(&helper)).normalize();
-        let reflector = Point3::from(u * opts.reflector_radius_m + a * 0.05);
+        let reflector = reflector(&cj.axis.into_inner(), opts.reflector_radius_m);
         let mut q_m: Vec<f64> = ranges.iter().map(|&(lo, hi)| 0f64.clamp(lo, hi)).collect();
         // Approach the first point from below, as the sweep then continues.
         q_m[j] = centre - half - opts.sweep_step_rad;
         arm.visit(&q_m, &mut rec, &mut link);
-        let mut s = Sweep {
-            joint: cj.name.clone(),
-            target: None,
-            q: Vec::with_capacity(opts.sweep_points * dof),
-            angles: Vec::with_capacity(opts.sweep_points),
-            points: Vec::with_capacity(opts.sweep_points),
-            lines: Vec::with_capacity(opts.sweep_points),
-        };
+        let mut s = empty_sweep(&cj.name, opts.sweep_points, dof);
         for k in 0..opts.sweep_points {
             q_m[j] = centre - half + k as f64 * opts.sweep_step_rad;
             arm.visit(&q_m, &mut rec, &mut link);
@@ -603,18 +589,9 @@ fn twin_sweeps(
             } else {
                 p
             };
-            s.q.extend_from_slice(&rec);
-            s.angles.push(rec[j]);
-            s.points.push(p);
-            s.lines.push(line);
-            line += 1;
+            push_point(&mut s, &rec, j, p, &mut line);
         }
         sweeps.push(s);
     }
-    Ok(SweepSet {
-        file: "sweeps.csv".into(),
-        joint_names: chain.joint_names().iter().map(|s| s.to_string()).collect(),
-        sweeps,
-        ignored_columns: vec![],
-    })
+    Ok(sweep_set(chain, sweeps))
 }
