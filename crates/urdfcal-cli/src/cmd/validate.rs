@@ -15,7 +15,8 @@ pub struct Args {
     robot: RobotArgs,
     #[command(flatten)]
     tool: ToolArgs,
-    /// A `calibrate` report: its tool point (and base frame, when estimated) are used.
+    /// A `calibrate` report: on the URDF calibrate wrote its tool point (and base frame,
+    /// when estimated) are used; on the URDF it was made for, every estimate.
     #[arg(long, value_name = "R.json")]
     report: Option<PathBuf>,
     /// Poses CSV (joint columns, x,y,z in metres; x_true,y_true,z_true if known).
