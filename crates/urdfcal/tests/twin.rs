@@ -3,5 +3,7 @@
 
 #[path = "twin/twin_effects.rs"]
 mod twin_effects;
+#[path = "twin/twin_study.rs"]
+mod twin_study;
 #[path = "twin/twin_table6.rs"]
 mod twin_table6;
