@@ -95,7 +95,7 @@ fn a_trial_is_the_comparison_of_its_simulation_and_its_bound_reduces_to_the_plai
         "{} {f}",
         t.noise_floor_m
     );
-    let ratio = ratio_to_full_bound(&[t.clone()], "lm (geometry + compliance)");
+    let ratio = ratio_to_full_bound(std::slice::from_ref(&t), "lm (geometry + compliance)");
     let lm = c.methods[4]
         .result
         .as_ref()
