@@ -166,7 +166,7 @@ fn the_effects_table_has_every_row_and_matches_the_study_of_one_configuration() 
 
 /// A `calibrate` report on the twin's files (`params` the groups), in `d`.
 fn calibrate(d: &Path, params: &str, report: &str) {
-    urdfcal()
+    let out = urdfcal()
         .current_dir(d)
         .arg("calibrate")
         .args(TWIN)
@@ -177,7 +177,13 @@ fn calibrate(d: &Path, params: &str, report: &str) {
         // the compliant one the twin's small model limits): the verdict refuses them
         // (exit 3), --force writes the report.
         .arg("--force")
-        .assert();
+        .output()
+        .unwrap();
+    assert!(
+        matches!(out.status.code(), Some(0 | 3)),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(d.join(format!("{report}.json")).exists());
 }
 
