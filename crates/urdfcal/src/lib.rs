@@ -24,6 +24,8 @@
 //!     best (D-optimal, O4) and the axis method's sweep schedule.
 //! 12. [`export`]: the result as text for people and robot descriptions: a Markdown
 //!     summary, xacro properties, YAML.
+//! 13. [`compensate`]: after a calibration, the joint commands that make the
+//!     calibrated arm reach given targets (damped least-squares inverse kinematics).
 //!
 //! Each stage imports only from the stages above it. A dependable SVD (nalgebra 0.34's
 //! is not) and the spelling of option values are private helpers.
@@ -54,6 +56,7 @@
 
 pub mod axis;
 pub mod calibrate;
+pub mod compensate;
 pub mod data;
 pub mod estimate;
 pub mod export;

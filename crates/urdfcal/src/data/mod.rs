@@ -30,6 +30,7 @@ pub mod mapping;
 mod poses;
 mod sweeps;
 mod table;
+pub mod target_set;
 
 pub use extra::PoseExtra;
 pub use limits::{
@@ -38,6 +39,7 @@ pub use limits::{
 pub use mapping::{AngleUnit, Coupling, LengthUnit, MappingError, ReadOptions};
 pub use poses::{write_poses, PoseSet};
 pub use sweeps::{write_sweeps, Sweep, SweepSet};
+pub use target_set::{TargetRows, TargetSet};
 
 /// Largest plausible coordinate, in metres. A measured coordinate beyond this is almost
 /// certainly in millimetres.
