@@ -2,7 +2,8 @@
 //!
 //! Exit codes: 0 success, 2 bad usage or bad input (the message names what is wrong,
 //! with a `hint:` line where the fix is known), 3 a fit `calibrate` refuses as unusable
-//! (written only with `--force`, which still exits 3), 1 internal failure.
+//! (written only with `--force`, which still exits 3) or targets `compensate` cannot
+//! reach, 1 internal failure.
 
 mod checks;
 mod cmd;
@@ -65,6 +66,9 @@ enum Command {
     /// Import a recorded campaign: ROS joint states and tracker samples as a poses
     /// file, one pose per stationary window.
     Import(cmd::import::Args),
+    /// The joint commands that make the calibrated arm reach given targets (points, or
+    /// joint vectors planned with the nominal model).
+    Compensate(cmd::compensate::Args),
 }
 
 /// The command line, with negative numbers taken as option values (`--noise-mm -1` is
@@ -115,6 +119,7 @@ fn main() {
         Command::Compare(a) => cmd::compare::run(a),
         Command::Plan(a) => cmd::plan::run(a),
         Command::Import(a) => cmd::import::run(a),
+        Command::Compensate(a) => cmd::compensate::run(a),
     };
     if let Err(e) = result {
         std::process::exit(e.report());

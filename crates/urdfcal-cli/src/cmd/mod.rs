@@ -4,6 +4,7 @@ pub mod apply;
 pub mod axes;
 pub mod calibrate;
 pub mod compare;
+pub mod compensate;
 pub mod compliance;
 pub mod demo;
 pub mod demo_html;

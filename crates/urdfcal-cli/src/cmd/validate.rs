@@ -163,7 +163,7 @@ pub fn run(a: Args) -> CliResult {
 /// ([`urdfcal::calibrate::fingerprint`]), by its joints; the URDF must be the report's
 /// nominal or calibrated one. A report without fingerprints (older versions) is checked
 /// by its chain's ends only, with a note.
-fn check_report(report: &CalibrationReport, path: &Path, r: &Robot, force: bool) -> CliResult {
+pub fn check_report(report: &CalibrationReport, path: &Path, r: &Robot, force: bool) -> CliResult {
     let chain = &r.chain;
     let file = path.display();
     let mut problems = Vec::new();
