@@ -1,5 +1,6 @@
 //! The bad-input catalogue of issue 13 as tests, table-driven, one table per command
-//! (fk, apply, calibrate, validate, compare, simulate, demo, study, axes, info, params):
+//! (fk, apply, calibrate, validate, compare, simulate, demo, study, axes, info, params,
+//! compensate):
 //! each case is a command line run in a fresh folder holding the fixture files it
 //! names, with the exit code and the key words of its message checked, and every file
 //! of the folder byte-identical afterwards (a refused run writes nothing, not even a
@@ -11,6 +12,8 @@
 
 #[path = "cli_catalogue/cases.rs"]
 mod cases;
+#[path = "cli_catalogue/compensate_cases.rs"]
+mod compensate_cases;
 #[path = "cli_catalogue/fixture.rs"]
 mod fixture;
 #[path = "cli_core/helpers.rs"]
@@ -248,4 +251,11 @@ fn catalogue_targets() {
 fn catalogue_import() {
     let f = import_cases::build();
     run_table(f.path(), import_cases::import());
+}
+
+#[test]
+fn catalogue_compensate() {
+    let f = fixture::build(false);
+    compensate_cases::add_files(f.path());
+    run_table(f.path(), compensate_cases::compensate());
 }
