@@ -10,6 +10,8 @@
 
 #[path = "common/mod.rs"]
 mod common;
+#[path = "fuzz/compensate_targets.rs"]
+mod compensate_targets;
 #[path = "fuzz/engine.rs"]
 mod engine;
 #[path = "fuzz/gen_urdf.rs"]
@@ -67,6 +69,11 @@ fn fuzz_compliance() {
     engine::run(&targets::COMPLIANCE);
 }
 
+#[test]
+fn fuzz_targets() {
+    engine::run(&compensate_targets::TARGETS);
+}
+
 /// Every corpus file is a valid input that its reader accepts: the fuzzer starts from
 /// real files, not from noise.
 #[test]
@@ -78,6 +85,7 @@ fn corpus_files_are_accepted() {
         &targets::CORRECTIONS,
         &targets::REPORT,
         &targets::COMPLIANCE,
+        &compensate_targets::TARGETS,
         &import_targets::CDR,
         &import_targets::IMPORT,
     ] {
