@@ -330,3 +330,123 @@ fn unreachable_targets_are_refused_by_name_and_nothing_is_written() {
         "{err}"
     );
 }
+
+#[test]
+fn measurement_frame_targets_keep_the_reports_base_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    urdfcal()
+        .current_dir(d)
+        .args([
+            "simulate",
+            "--out",
+            ".",
+            "--noise-mm",
+            "0",
+            "--tracker-noise-mm",
+            "0",
+        ])
+        .args(["--n-identify", "80", "--n-validate", "5"])
+        .args(["--tracker-frame", "1.5,0.4,-0.2,0.05,-0.02,0.6"])
+        .assert()
+        .success();
+    urdfcal()
+        .current_dir(d)
+        .args(["calibrate", "--urdf", "nominal.urdf", "--tip", "left_wrist"])
+        .args([
+            "--tool",
+            "0,0,0.16",
+            "--poses",
+            "identify.csv",
+            "--method",
+            "lm",
+        ])
+        .args(["--out", "cal.urdf", "--report", "r.json"])
+        .assert()
+        .success();
+    assert!(json(&d.join("r.json"))["base_frame"].is_object());
+    // The true points of validate.csv, in the tracker frame, as point targets.
+    let (header, rows) = csv_rows(&d.join("validate.csv"));
+    let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+    let (cx, cy, cz) = (col("x_true"), col("y_true"), col("z_true"));
+    let mut t = String::from("x,y,z\n");
+    let mut pts = Vec::new();
+    for r in &rows {
+        let p: Vec<f64> = [cx, cy, cz]
+            .iter()
+            .map(|&c| r[c].parse().unwrap())
+            .collect();
+        t.push_str(&format!("{:?},{:?},{:?}\n", p[0], p[1], p[2]));
+        pts.push(Vector3::new(p[0], p[1], p[2]));
+    }
+    std::fs::write(d.join("t.csv"), t).unwrap();
+    urdfcal()
+        .current_dir(d)
+        .args([
+            "compensate",
+            "--urdf",
+            "nominal.urdf",
+            "--tip",
+            "left_wrist",
+        ])
+        .args([
+            "--report",
+            "r.json",
+            "--targets",
+            "t.csv",
+            "--frame",
+            "measurement",
+        ])
+        .args(["--out", "c.csv"])
+        .assert()
+        .success();
+    let urdf = Urdf::from_file(&d.join("nominal.urdf")).unwrap();
+    let chain = Chain::new(&urdf, "base", "left_wrist").unwrap();
+    let truth = json(&d.join("truth.json"));
+    let reg = Registry::new(&chain);
+    let mut p = chain.nominal_params(Vector3::zeros());
+    for (name, v) in truth["parameters"].as_object().unwrap() {
+        p[reg.index_of(name).unwrap()] = v.as_f64().unwrap();
+    }
+    assert!(
+        p.base_xyz().norm() > 1.0,
+        "the tracker frame is in the truth"
+    );
+    let true_arm = ArmModel::rigid(&chain, p);
+    let cmds = joint_rows(&d.join("c.csv"), &chain.joint_names());
+    let worst = cmds
+        .iter()
+        .zip(&pts)
+        .map(|(c, t)| (true_arm.pose(c).tool - t).norm())
+        .fold(0.0, f64::max);
+    println!(
+        "measurement frame: true arm max error {:.3e} mm",
+        worst * 1e3
+    );
+    assert!(worst < 1e-8, "{worst}");
+    // The same points taken in the base frame are other points: far from these.
+    let a = urdfcal()
+        .current_dir(d)
+        .args([
+            "compensate",
+            "--urdf",
+            "nominal.urdf",
+            "--tip",
+            "left_wrist",
+        ])
+        .args(["--report", "r.json", "--targets", "t.csv", "--json"])
+        .assert();
+    let out = String::from_utf8_lossy(&a.get_output().stdout).into_owned();
+    if let Ok(v) = serde_json::from_str::<Value>(&out) {
+        for (k, tj) in v["targets"].as_array().unwrap().iter().enumerate() {
+            if tj["refused"].is_null() {
+                let q: Vec<f64> = chain
+                    .joint_names()
+                    .iter()
+                    .map(|n| tj["command"][n].as_f64().unwrap())
+                    .collect();
+                assert!((true_arm.pose(&q).tool - pts[k]).norm() > 0.1);
+            }
+        }
+    }
+}

@@ -194,6 +194,51 @@ fn noise_free_calibration_compensates_the_true_arm_to_far_below_0_01_mm() {
             "{kind}: the nominal commands miss by {before}"
         );
     }
+    // Joint targets with the nominal tip orientation kept too (6 constraints).
+    let six = CompensateOptions {
+        joint_orientation: true,
+        ..opts
+    };
+    // A nominal pose may lie beyond what the calibrated arm reaches (near full
+    // extension its links are other lengths): a refused target must be unreachable
+    // from 64 further starts too.
+    let mut worst: (f64, f64) = (0.0, 0.0);
+    let mut refused = 0;
+    for (i, r) in compensate(&nominal, &cal, &joints, &six).iter().enumerate() {
+        if let Some(why) = &r.refused {
+            refused += 1;
+            let alt = urdfcal::compensate::nominal_solution(
+                &cal,
+                &r.goal,
+                &CompensateOptions { seeds: 64, ..six },
+            );
+            println!(
+                "joint target {i} with orientation refused: {why}; best of 65 starts {:.4} mm",
+                alt.position_error_m * 1e3
+            );
+            assert!(
+                alt.position_error_m > six.tolerance_m,
+                "{i}: reachable from other starts"
+            );
+            continue;
+        }
+        let want = nominal.pose(&planned[i]);
+        let got = cal.pose(&r.solution.q);
+        worst.0 = worst
+            .0
+            .max((truth.pose(&r.solution.q).tool - want.tool).norm());
+        worst.1 = worst
+            .1
+            .max((got.tip.rotation * want.tip.rotation.inverse()).angle());
+    }
+    println!(
+        "joints with orientation: {} of 25 reached, true arm max {:.3e} mm, model orientation max {:.3e} mrad",
+        25 - refused,
+        worst.0 * 1e3,
+        worst.1 * 1e3
+    );
+    assert!(refused <= 3, "{refused} refused");
+    assert!(worst.0 < 1e-8 && worst.1 < 1e-9, "{worst:?}");
 }
 
 #[test]

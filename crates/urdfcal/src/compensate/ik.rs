@@ -11,8 +11,8 @@
 //! stays near the start (a 7-joint arm reaching a point has a 4-dimensional family of
 //! solutions; the one returned is the one the damped minimum-norm steps lead to from
 //! the start, typically a few micro-radians from it when the start nearly reaches).
-//! A step that lowers `‖e‖²` is taken and `λ` divided by 10; one that does not is
-//! retried with `λ` times 10.
+//! A step that lowers `‖e‖²` (tried whole, then halved twice) is taken and `λ`
+//! divided by 10; one that does not is retried with `λ` times 10.
 //!
 //! **Joint limits** (URDF `<limit>`; continuous joints are unbounded): the start is
 //! clamped into the limits; a step that would carry a joint beyond a limit moves it to
@@ -201,14 +201,19 @@ pub fn solve(
             if step < 1e-15 {
                 break;
             }
-            let trial: Vec<f64> = q.iter().zip(&dq).map(|(a, d)| a + d).collect();
-            let et = residual(model, goal, &trial, w, None);
-            let ct = et.norm_squared();
-            if ct < cost {
-                q = trial;
-                cost = ct;
+            // The step, then halved twice (within the limits: the bounds are convex).
+            for scale in [1.0, 0.5, 0.25] {
+                let trial: Vec<f64> = q.iter().zip(&dq).map(|(a, d)| a + scale * d).collect();
+                let ct = residual(model, goal, &trial, w, None).norm_squared();
+                if ct < cost {
+                    q = trial;
+                    cost = ct;
+                    improved = true;
+                    break;
+                }
+            }
+            if improved {
                 lambda = (lambda / 10.0).max(lambda0 * 1e-6);
-                improved = true;
                 break;
             }
             lambda *= 10.0;
