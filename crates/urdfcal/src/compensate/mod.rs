@@ -18,7 +18,9 @@
 //!    taken; when none reaches, the closest miss.
 //! 3. **Compensated command.** The calibrated model's IK from the nominal solution,
 //!    within the joint limits (minimum-norm damped steps: the command stays near the
-//!    nominal solution).
+//!    nominal solution). A point target that this does not reach is solved again
+//!    from the calibrated model's own starts (as in step 2); the nominal solution is
+//!    still reported as the command before compensation.
 //! 4. **Verdict.** A target is refused, with its reason, when the remaining position
 //!    error exceeds [`CompensateOptions::tolerance_m`] or the orientation error
 //!    [`CompensateOptions::tolerance_rad`]; the reason names the joints held at a limit.
@@ -214,7 +216,20 @@ pub fn compensate(
                     orientation: orientations.get(i).copied(),
                 };
                 let n = nominal_solution(nominal, &goal, opts);
-                compensate_goal(n.q, goal, calibrated, opts)
+                let c = compensate_goal(n.q, goal, calibrated, opts);
+                if c.refused.is_none() {
+                    return c;
+                }
+                // From the calibrated model's own starts (step 3's fallback).
+                let alt = nominal_solution(calibrated, &goal, opts);
+                if reached(&alt, opts) {
+                    let nominal_q = c.nominal_q.clone();
+                    let mut c = compensate_goal(alt.q, goal, calibrated, opts);
+                    c.nominal_error_m = (calibrated.pose(&nominal_q).tool - goal.position).norm();
+                    c.nominal_q = nominal_q;
+                    return c;
+                }
+                c
             })
             .collect(),
         TargetRows::Joints(set) => (0..set.len())

@@ -15,7 +15,8 @@
 //! in the chain's base link frame, the frame a controller works in; the base frame of
 //! both models is set to the identity (an estimated base frame is where the tracker
 //! stood, not part of the arm). [`TargetFrame::Measurement`]: targets are in the
-//! measurement (tracker) frame of the calibration; the report's base frame is kept.
+//! measurement (tracker) frame of the calibration; the report's base frame is kept, in
+//! the nominal model too (the frame is where the arm stands, not an error of it).
 //!
 //! **Standing pose.** With compliances `C` the joints stand at
 //! `q_s = q − C τ(q)` ([`crate::model::compliance`]); the tool point is
@@ -207,6 +208,8 @@ pub fn models_of_report(
     }
     if let Some(b) = &report.base_frame {
         calibrated.set_base(&Vector3::from(b.xyz), &Vector3::from(b.rotation_vector));
+        // In the measurement frame the controller's model stands where the arm stands.
+        nominal.set_base(&Vector3::from(b.xyz), &Vector3::from(b.rotation_vector));
     }
     let compliance = match &report.compliance {
         Some(c) => {
