@@ -1,6 +1,7 @@
 //! What every command shares: loading the robot, choosing the chain, errors.
 
 use std::path::{Path, PathBuf};
+use urdfcal::model::hint::Naming;
 use urdfcal::model::Chain;
 use urdfcal::urdf::Urdf;
 
@@ -261,144 +262,43 @@ impl RobotArgs {
     pub fn load(&self) -> CliResult<Robot> {
         let urdf = self.load_urdf()?;
         let (base, tip) = self.chain_ends(&urdf)?;
-        let chain = Chain::new(&urdf, &base, &tip).map_err(|e| chain_error(&urdf, &base, e))?;
+        let chain = Chain::new(&urdf, &base, &tip).map_err(|e| {
+            match urdfcal::model::hint::chain_hint(&urdf, &base, &e, Naming::Flags) {
+                Some(h) => CliError::with_hint(e, h),
+                None => CliError::input(e),
+            }
+        })?;
         Ok(Robot { urdf, chain })
     }
 
-    /// The base and tip links: given, or the defaults.
+    /// The base and tip links: given, or the defaults ([`urdfcal::model::hint::chain_ends`]),
+    /// with a note for each floating or planar root joint the default base skipped.
     pub fn chain_ends(&self, urdf: &Urdf) -> CliResult<(String, String)> {
-        let base = match (&self.base, self.is_embedded()) {
-            (Some(b), _) => b.clone(),
-            (None, true) => urdfcal::model::BAXTER_LEFT_BASE.to_string(),
-            (None, false) => {
-                let roots = urdf.root_links();
-                match roots.as_slice() {
-                    [r] => below_free_joints(urdf, r),
-                    _ => {
-                        return Err(CliError::with_hint(
-                            format!(
-                                "{}: has {} root links: {}",
-                                urdf.file_name,
-                                roots.len(),
-                                roots.join(", ")
-                            ),
-                            "choose the chain's base with --base LINK",
-                        ))
-                    }
-                }
-            }
-        };
-        let tip = match (&self.tip, self.is_embedded()) {
-            (Some(t), _) => t.clone(),
-            (None, true) => urdfcal::model::BAXTER_LEFT_TIP.to_string(),
-            (None, false) => {
-                let leaves = urdf.leaves_below(&base);
-                match leaves.as_slice() {
-                    [l] => l.clone(),
-                    _ => {
-                        return Err(CliError::with_hint(
-                            format!(
-                                "{}: {} leaf links below '{base}': {}",
-                                urdf.file_name,
-                                leaves.len(),
-                                short_list(&leaves)
-                            ),
-                            "choose the chain's tip with --tip LINK",
-                        ))
-                    }
-                }
-            }
-        };
-        Ok((base, tip))
-    }
-}
-
-/// The default base below root link `root`: while the root's only joint is floating or
-/// planar (a mobile base, a free-flying body: no calibrated chain can contain it), its
-/// child link, with a note naming the joint.
-fn below_free_joints(urdf: &Urdf, root: &str) -> String {
-    use urdfcal::urdf::JointKind;
-    let mut base = root.to_string();
-    loop {
-        let children: Vec<_> = urdf.child_joints(&base).collect();
-        match children.as_slice() {
-            [j] if matches!(j.kind, JointKind::Floating | JointKind::Planar) => {
+        let note = |skipped: &[urdfcal::model::hint::SkippedJoint]| {
+            for j in skipped {
                 eprintln!(
                     "note: {}: the root joint '{}' is {}: the chain starts at its child '{}' \
                      (choose another with --base)",
                     urdf.file_name,
-                    j.name,
+                    j.joint,
                     j.kind.as_str(),
                     j.child
                 );
-                base = j.child.clone();
             }
-            _ => return base,
-        }
-    }
-}
-
-/// At most this many link names are listed in a hint.
-const MAX_LISTED: usize = 25;
-
-/// `'a', 'b', ...` with at most [`MAX_LISTED`] names and "and N more".
-fn name_list<S: AsRef<str>>(names: &[S]) -> String {
-    let shown: Vec<String> = names
-        .iter()
-        .take(MAX_LISTED)
-        .map(|s| format!("'{}'", s.as_ref()))
-        .collect();
-    let more = names.len().saturating_sub(MAX_LISTED);
-    if more > 0 {
-        format!("{} and {more} more", shown.join(", "))
-    } else {
-        shown.join(", ")
-    }
-}
-
-/// A chain error with a `hint:` line saying how to choose the chain: the links
-/// reachable from the base for an unknown tip (the model's message gives only similar
-/// names), the root links for an unknown base, a swap for a tip above the base.
-fn chain_error(urdf: &Urdf, base: &str, e: urdfcal::model::ChainError) -> CliError {
-    use urdfcal::model::ChainError;
-    let below = || urdf.descendants(base);
-    let hint = match &e {
-        ChainError::UnknownLink { role: "base", .. } => Some(format!(
-            "choose --base among the links of {}; root link(s): {}",
-            urdf.file_name,
-            name_list(&urdf.root_links())
-        )),
-        ChainError::UnknownLink { .. } => Some(match below().as_slice() {
-            [] => format!("no link hangs below the base '{base}': choose another --base"),
-            links => format!(
-                "choose --tip among the links reachable from '{base}': {}",
-                name_list(links)
-            ),
-        }),
-        ChainError::NoPath { tip, .. } if urdf.descendants(tip).iter().any(|l| l == base) => {
-            Some("swap --base and --tip".to_string())
-        }
-        ChainError::NoPath { reachable, .. } if reachable.is_empty() => Some(format!(
-            "no link hangs below the base '{base}': choose another --base"
-        )),
-        ChainError::UnsupportedJoint { joint, .. } => {
-            let below = urdf
-                .joint(joint)
-                .map(|j| j.child.clone())
-                .unwrap_or_default();
-            Some(format!(
-                "a chain cannot contain the {} joint '{joint}': start it below, with --base {below}",
-                urdf.joint(joint).map_or("floating", |j| j.kind.as_str())
-            ))
-        }
-        ChainError::NoPath { .. } => Some(format!(
-            "choose --tip among the links reachable from '{base}' (listed above)"
-        )),
-        _ => None,
-    };
-    match hint {
-        Some(h) => CliError::with_hint(e, h),
-        None => CliError::input(e),
+        };
+        let ends = urdfcal::model::hint::chain_ends(
+            urdf,
+            self.is_embedded(),
+            self.base.as_deref(),
+            self.tip.as_deref(),
+        )
+        .map_err(|e| {
+            note(e.skipped());
+            let hint = e.hint(Naming::Flags);
+            CliError::with_hint(e, hint)
+        })?;
+        note(&ends.skipped);
+        Ok((ends.base, ends.tip))
     }
 }
 
@@ -803,27 +703,4 @@ pub fn note_ignored(file: &str, columns: &[String]) {
     }
 }
 
-/// At most this many items are listed in a note.
-const MAX_NOTED: usize = 10;
-
-/// `a, b, c` with at most [`MAX_NOTED`] items (each shortened by
-/// [`urdfcal::show::short_text`] when long), then "... and N more".
-pub fn short_list(items: &[String]) -> String {
-    let shown: Vec<String> = items
-        .iter()
-        .take(MAX_NOTED)
-        .map(|c| {
-            if c.chars().count() > urdfcal::show::MAX_SHOWN_CHARS {
-                urdfcal::show::short_text(c)
-            } else {
-                c.clone()
-            }
-        })
-        .collect();
-    let more = items.len().saturating_sub(MAX_NOTED);
-    if more > 0 {
-        format!("{} ... and {more} more", shown.join(", "))
-    } else {
-        shown.join(", ")
-    }
-}
+pub use urdfcal::show::short_list;

@@ -25,6 +25,9 @@
 //! 12. [`export`]: the result as text for people and robot descriptions: a Markdown
 //!     summary, xacro properties, YAML.
 //!
+//! Beside them, [`plausible`] holds the plausibility limits on inputs (origins, joint
+//! values, σ) and the warnings about a URDF read anyway (xacro, missing `<limit>`).
+//!
 //! Each stage imports only from the stages above it. A dependable SVD (nalgebra 0.34's
 //! is not) and the spelling of option values are private helpers.
 //!
@@ -62,6 +65,7 @@ pub mod model;
 mod names;
 pub mod params;
 pub mod plan;
+pub mod plausible;
 pub mod problem;
 pub mod report;
 pub mod robots;

@@ -2,6 +2,7 @@
 //!
 //! * [`fmt_num`]: at most 6 significant digits, scientific notation outside
 //!   `[1e-4, 1e6)` (`1e308`, not the 309 digits of Rust's `{}`), trailing zeros dropped.
+//! * [`short_list`]: at most [`MAX_NOTED`] names of a list, then "... and N more".
 //! * [`short_text`]: a cell or name longer than [`MAX_SHOWN_CHARS`] characters is cut
 //!   to its first 40 characters and its length in characters
 //!   (`'aaaa…' (10000000 characters)`), so that a huge cell is never echoed whole.
@@ -53,9 +54,44 @@ pub fn short_text(text: &str) -> String {
     }
 }
 
+/// At most this many items are listed by [`short_list`].
+pub const MAX_NOTED: usize = 10;
+
+/// `a, b, c` with at most [`MAX_NOTED`] items (each shortened by [`short_text`] when
+/// longer than [`MAX_SHOWN_CHARS`] characters), then "... and N more".
+pub fn short_list(items: &[String]) -> String {
+    let shown: Vec<String> = items
+        .iter()
+        .take(MAX_NOTED)
+        .map(|c| {
+            if c.chars().count() > MAX_SHOWN_CHARS {
+                short_text(c)
+            } else {
+                c.clone()
+            }
+        })
+        .collect();
+    let more = items.len().saturating_sub(MAX_NOTED);
+    if more > 0 {
+        format!("{} ... and {more} more", shown.join(", "))
+    } else {
+        shown.join(", ")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn short_list_cuts_items_and_long_names() {
+        let v = |n: usize| (0..n).map(|i| format!("c{i}")).collect::<Vec<_>>();
+        assert_eq!(short_list(&v(2)), "c0, c1");
+        assert_eq!(short_list(&v(MAX_NOTED)).matches(", ").count(), MAX_NOTED - 1);
+        assert!(short_list(&v(MAX_NOTED + 2)).ends_with("c9 ... and 2 more"));
+        let long = vec!["x".repeat(MAX_SHOWN_CHARS + 1)];
+        assert_eq!(short_list(&long), short_text(&long[0]));
+    }
 
     #[test]
     fn six_significant_digits_at_most() {

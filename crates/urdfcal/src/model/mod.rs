@@ -15,7 +15,8 @@
 //! evaluates forward kinematics ([`kinematics`]) and Jacobians ([`jacobian`]) for many
 //! joint vectors without allocating. [`gravity`] gives the joint torques that hold the
 //! chain against gravity, from the URDF's `<inertial>` masses, and [`compliance`] the
-//! joints' deflection under those torques.
+//! joints' deflection under those torques. [`hint`] chooses a chain's default ends and
+//! says how to choose them when a chain cannot be built.
 //!
 //! ```
 //! use nalgebra::Vector3;
@@ -41,6 +42,7 @@ pub mod chain;
 pub mod compliance;
 pub mod error;
 pub mod gravity;
+pub mod hint;
 pub mod jacobian;
 pub mod kinematics;
 pub mod layout;
