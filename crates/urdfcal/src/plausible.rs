@@ -81,8 +81,7 @@ pub fn urdf_origins(urdf: &Urdf) -> Result<(), Finding> {
                     fmt_num(MAX_JOINT_VALUE)
                 ),
                 hint: Some(
-                    "URDF rpy angles are in radians: fix the <origin rpy=...> of that joint"
-                        .into(),
+                    "URDF rpy angles are in radians: fix the <origin rpy=...> of that joint".into(),
                 ),
             });
         }
@@ -189,9 +188,7 @@ impl JointValue {
     pub fn finding(&self, what: &str) -> Finding {
         Finding {
             message: self.message(),
-            hint: Some(format!(
-                "{what} must hold joint values in radians (metres)"
-            )),
+            hint: Some(format!("{what} must hold joint values in radians (metres)")),
         }
     }
 }
@@ -260,27 +257,33 @@ mod tests {
     use super::*;
 
     fn urdf(joints: &str) -> Urdf {
-        let xml = format!(
-            "<robot name=\"r\">\n<link name=\"a\"/><link name=\"b\"/>\n{joints}\n</robot>"
-        );
+        let xml =
+            format!("<robot name=\"r\">\n<link name=\"a\"/><link name=\"b\"/>\n{joints}\n</robot>");
         Urdf::parse(&xml, "r.urdf").unwrap()
     }
 
     #[test]
     fn origins_beyond_the_limits_are_refused() {
-        let ok = urdf(r#"<joint name="j" type="fixed"><parent link="a"/><child link="b"/><origin xyz="100 0 0" rpy="0 0 10000"/></joint>"#);
+        let ok = urdf(
+            r#"<joint name="j" type="fixed"><parent link="a"/><child link="b"/><origin xyz="100 0 0" rpy="0 0 10000"/></joint>"#,
+        );
         assert_eq!(urdf_origins(&ok), Ok(()));
-        let far = urdf(r#"<joint name="j" type="fixed"><parent link="a"/><child link="b"/><origin xyz="0 150 0"/></joint>"#);
+        let far = urdf(
+            r#"<joint name="j" type="fixed"><parent link="a"/><child link="b"/><origin xyz="0 150 0"/></joint>"#,
+        );
         let f = urdf_origins(&far).unwrap_err();
         assert_eq!(
             f.message,
             "r.urdf:3:1: joint 'j': origin coordinate 150 m is beyond the plausibility limit of 100 m"
         );
         assert!(f.hint.unwrap().contains("<origin xyz=...>"));
-        let turned = urdf(r#"<joint name="j" type="fixed"><parent link="a"/><child link="b"/><origin rpy="0 -20000 0"/></joint>"#);
+        let turned = urdf(
+            r#"<joint name="j" type="fixed"><parent link="a"/><child link="b"/><origin rpy="0 -20000 0"/></joint>"#,
+        );
         let f = urdf_origins(&turned).unwrap_err();
         assert!(
-            f.message.ends_with("origin angle -20000 rad is beyond the plausibility limit of 10000 rad"),
+            f.message
+                .ends_with("origin angle -20000 rad is beyond the plausibility limit of 10000 rad"),
             "{}",
             f.message
         );
@@ -302,19 +305,26 @@ mod tests {
             "r.urdf:3: 2 xacro element(s) (first <xacro:property>) are not expanded and are \
              ignored; expand the file first: xacro r.urdf > r.expanded.urdf"
         );
-        assert!(w[1].message.starts_with("r.urdf:4:1: revolute joint 'j' has no <limit>"));
+        assert!(w[1]
+            .message
+            .starts_with("r.urdf:4:1: revolute joint 'j' has no <limit>"));
         let limited = urdf(
             r#"<joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
         );
         assert!(urdf_warnings(&limited).is_empty());
-        let cont = urdf(r#"<joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint>"#);
+        let cont = urdf(
+            r#"<joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint>"#,
+        );
         assert!(missing_limits(&cont).is_empty());
     }
 
     #[test]
     fn joint_values_beyond_the_limit() {
         let names = vec!["j1".to_string(), "j2".to_string()];
-        assert_eq!(array_joint_values("q", &[0.0, 1e4, -1e4, 3.0], &names), Ok(()));
+        assert_eq!(
+            array_joint_values("q", &[0.0, 1e4, -1e4, 3.0], &names),
+            Ok(())
+        );
         let e = array_joint_values("q", &[0.0, 1.0, 2.0, -1e4 - 1.0], &names).unwrap_err();
         assert_eq!((e.row, e.joint.as_str(), e.line), (1, "j2", None));
         assert_eq!(

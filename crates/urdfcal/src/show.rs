@@ -87,7 +87,10 @@ mod tests {
     fn short_list_cuts_items_and_long_names() {
         let v = |n: usize| (0..n).map(|i| format!("c{i}")).collect::<Vec<_>>();
         assert_eq!(short_list(&v(2)), "c0, c1");
-        assert_eq!(short_list(&v(MAX_NOTED)).matches(", ").count(), MAX_NOTED - 1);
+        assert_eq!(
+            short_list(&v(MAX_NOTED)).matches(", ").count(),
+            MAX_NOTED - 1
+        );
         assert!(short_list(&v(MAX_NOTED + 2)).ends_with("c9 ... and 2 more"));
         let long = vec!["x".repeat(MAX_SHOWN_CHARS + 1)];
         assert_eq!(short_list(&long), short_text(&long[0]));

@@ -374,8 +374,14 @@ mod tests {
         // body has two leaves below it (b, c): no default tip.
         let e = chain_ends(&u, false, None, None).unwrap_err();
         assert_eq!(e.to_string(), "r.urdf: 2 leaf links below 'body': b, c");
-        assert_eq!(e.hint(Naming::Flags), "choose the chain's tip with --tip LINK");
-        assert_eq!(e.hint(Naming::Keywords), "choose the chain's tip with tip=LINK");
+        assert_eq!(
+            e.hint(Naming::Flags),
+            "choose the chain's tip with --tip LINK"
+        );
+        assert_eq!(
+            e.hint(Naming::Keywords),
+            "choose the chain's tip with tip=LINK"
+        );
         assert_eq!(e.skipped(), skipped.as_slice());
         let ends = chain_ends(&u, false, Some("a"), None).unwrap();
         assert_eq!((ends.base.as_str(), ends.tip.as_str()), ("a", "b"));
