@@ -2,7 +2,8 @@
 //! commands of those names, on arrays, and `study` (seeded simulation trials, in
 //! parallel with rayon as `urdfcal study`). The GIL is released while they run.
 
-use crate::arrays::{matrix, rows};
+use crate::arrays::matrix;
+use crate::calib_arrays::pose_set;
 use crate::errors::{option, raise, LibError};
 use crate::robot::{chain_ends, Chain, Robot};
 use nalgebra::Vector3;
@@ -25,6 +26,66 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(torques, m)?)?;
     m.add_function(wrap_pyfunction!(study, m)?)?;
     Ok(())
+}
+
+/// A simulation scenario (`simulate`, `study`).
+enum Scenario {
+    /// The paper's Baxter left arm (`paper-table3`, or `paper-table1` with its truth).
+    Paper {
+        /// Table 1's truth.
+        table1: bool,
+    },
+    /// A random truth around the chain `base -> tip`.
+    Random {
+        /// The chain's base link.
+        base: String,
+        /// Its tip link.
+        tip: String,
+    },
+}
+
+impl Scenario {
+    /// The robot (default: the embedded Baxter) and the scenario named `name`: the paper
+    /// scenarios only on the embedded Baxter's default chain; `random` on the chain
+    /// `base -> tip` (the CLI's defaults).
+    fn parse(
+        py: Python<'_>,
+        name: &str,
+        robot: Option<&Robot>,
+        base: Option<String>,
+        tip: Option<String>,
+    ) -> PyResult<(Arc<Urdf>, Scenario)> {
+        let urdf: Arc<Urdf> = robot.map_or_else(|| Arc::new(Urdf::baxter()), |r| r.urdf.clone());
+        let embedded = robot.is_none_or(|r| r.embedded);
+        let scenario = match name {
+            "paper-table3" | "paper-table1" => {
+                if !embedded || base.is_some() || tip.is_some() {
+                    return Err(raise(
+                        py,
+                        "SimulationError",
+                        "the paper scenarios use the embedded Baxter's left arm (base -> left_wrist, tool of Table 3)",
+                        Some("use scenario='random' to simulate another robot or chain".into()),
+                    ));
+                }
+                Scenario::Paper {
+                    table1: name == "paper-table1",
+                }
+            }
+            "random" => {
+                let (base, tip) =
+                    chain_ends(&urdf, embedded, base, tip).map_err(|e| e.into_py(py))?;
+                Scenario::Random { base, tip }
+            }
+            s => {
+                return Err(option(
+                    py,
+                    format!("scenario: unknown value '{s}'"),
+                    Some("choose one of: paper-table3, paper-table1, random".into()),
+                ))
+            }
+        };
+        Ok((urdf, scenario))
+    }
 }
 
 /// A pose set as a dict of arrays: ``q``, ``x`` and, when known, ``x_true``.
@@ -94,34 +155,17 @@ pub fn simulate<'py>(
         seed,
         ..SimOptions::default()
     };
-    let urdf: Arc<Urdf> = robot.map_or_else(|| Arc::new(Urdf::baxter()), |r| r.urdf.clone());
-    let embedded = robot.is_none_or(|r| r.embedded);
+    let (urdf, scenario) = Scenario::parse(py, scenario, robot, base, tip)?;
     let sim = match scenario {
-        "paper-table3" | "paper-table1" => {
-            if !embedded || base.is_some() || tip.is_some() {
-                return Err(raise(
-                    py,
-                    "SimulationError",
-                    "the paper scenarios use the embedded Baxter's left arm (base -> left_wrist, tool of Table 3)",
-                    Some("use scenario='random' to simulate another robot or chain".into()),
-                ));
-            }
-            let table1 = scenario == "paper-table1";
+        Scenario::Paper { table1 } => {
             py.detach(|| paper_robot(&urdf, table1).and_then(|r| lib_simulate(r, &opts)))
         }
-        "random" => {
-            let (b, t) = chain_ends(&urdf, embedded, base, tip).map_err(|e| e.into_py(py))?;
+        Scenario::Random { base, tip } => {
             let tool = Vector3::new(tool.0, tool.1, tool.2);
             py.detach(|| {
-                random_robot(&urdf, &b, &t, tool, sigma_pos, sigma_rot, seed).and_then(|r| lib_simulate(r, &opts))
+                random_robot(&urdf, &base, &tip, tool, sigma_pos, sigma_rot, seed)
+                    .and_then(|r| lib_simulate(r, &opts))
             })
-        }
-        s => {
-            return Err(option(
-                py,
-                format!("scenario: unknown value '{s}'"),
-                Some("choose one of: paper-table3, paper-table1, random".into()),
-            ))
         }
     }
     .map_err(|e| LibError::from(e).into_py(py))?;
@@ -152,47 +196,6 @@ pub fn simulate<'py>(
     Ok(d)
 }
 
-/// Poses from arrays (no σ column).
-fn pose_set(
-    chain: &Chain,
-    name: &str,
-    q: &Bound<'_, PyAny>,
-    x: &Bound<'_, PyAny>,
-) -> PyResult<PoseSet> {
-    let (qs, n, _) = rows(
-        q,
-        &format!("{name} q"),
-        Some(chain.chain.dof()),
-        "one joint vector per row",
-    )?;
-    let (xs, nx, _) = rows(
-        x,
-        &format!("{name} x"),
-        Some(3),
-        "one measured x, y, z per row",
-    )?;
-    if nx != n {
-        return Err(pyo3::exceptions::PyValueError::new_err(format!(
-            "{name}: q has {n} rows but x has {nx}: one measured point per joint vector"
-        )));
-    }
-    let names: Vec<String> = chain
-        .chain
-        .joint_names()
-        .into_iter()
-        .map(String::from)
-        .collect();
-    let mut set = PoseSet::unmeasured(&format!("<{name} array>"), names, qs.as_slice().to_vec());
-    for (m, p) in set
-        .measured_mut()
-        .iter_mut()
-        .zip(xs.as_slice().chunks_exact(3))
-    {
-        *m = Vector3::new(p[0], p[1], p[2]);
-    }
-    Ok(set)
-}
-
 /// Runs every method on one data set (``urdfcal compare``): identification poses
 /// ``(q, x)``, validation poses ``(validate_q, validate_x)``, optional sweeps CSV path.
 ///
@@ -215,13 +218,17 @@ pub fn compare<'py>(
     methods: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sigma = urdfcal::data::sigma_floored(crate::options::sigma_m(py, "sigma", sigma)?);
-    let identify = pose_set(chain, "poses", q, x)?;
-    let validate = pose_set(chain, "validate", validate_q, validate_x)?;
-    let names = chain.chain.joint_names();
+    let identify = pose_set(py, &chain.chain, "poses", q, x, None)?;
+    let validate = pose_set(py, &chain.chain, "validate", validate_q, validate_x, None)?;
     let sweeps = sweeps
         .map(|p| {
-            py.detach(|| urdfcal::data::SweepSet::from_path(&p, Some(&names)))
-                .map_err(|e| LibError::from(e).into_py(py))
+            crate::calib_files::read_sweeps(
+                py,
+                "sweeps",
+                &p,
+                &chain.chain,
+                &urdfcal::data::ReadOptions::default(),
+            )
         })
         .transpose()?;
     let specs = match methods {
@@ -317,7 +324,7 @@ pub fn torques<'py>(
     payload_point: Option<(f64, f64, f64)>,
 ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
     let dof = chain.chain.dof();
-    let (qs, n, _) = rows(q, "q", Some(dof), "one joint vector per row")?;
+    let (qs, n) = crate::checks::joint_rows(q, "q", &chain.chain)?;
     if let Some(m) = payload_mass.filter(|m| !(m.is_finite() && *m >= 0.0)) {
         return Err(option(
             py,
@@ -391,42 +398,29 @@ pub fn study<'py>(
         ..SimOptions::default()
     };
     let methods = all_methods(urdfcal::data::sigma_floored(noise));
-    let urdf: Arc<Urdf> = robot.map_or_else(|| Arc::new(Urdf::baxter()), |r| r.urdf.clone());
-    let embedded = robot.is_none_or(|r| r.embedded);
+    let (urdf, scenario) = Scenario::parse(py, scenario, robot, base, tip)?;
     let tool = Vector3::new(tool.0, tool.1, tool.2);
     let result = match scenario {
-        "paper-table3" | "paper-table1" => {
-            if !embedded || base.is_some() || tip.is_some() {
-                return Err(raise(
-                    py,
-                    "SimulationError",
-                    "the paper scenarios use the embedded Baxter's left arm (base -> left_wrist, tool of Table 3)",
-                    Some("use scenario='random' to simulate another robot or chain".into()),
-                ));
-            }
-            let table1 = scenario == "paper-table1";
-            py.detach(|| run_trials(|_| paper_robot(&urdf, table1), &opts, &methods, seed, trials, || {}))
-        }
-        "random" => {
-            let (b, t) = chain_ends(&urdf, embedded, base, tip).map_err(|e| e.into_py(py))?;
-            py.detach(|| {
-                run_trials(
-                    |s| random_robot(&urdf, &b, &t, tool, sigma_pos, sigma_rot, s),
-                    &opts,
-                    &methods,
-                    seed,
-                    trials,
-                    || {},
-                )
-            })
-        }
-        s => {
-            return Err(option(
-                py,
-                format!("scenario: unknown value '{s}'"),
-                Some("choose one of: paper-table3, paper-table1, random".into()),
-            ))
-        }
+        Scenario::Paper { table1 } => py.detach(|| {
+            run_trials(
+                |_| paper_robot(&urdf, table1),
+                &opts,
+                &methods,
+                seed,
+                trials,
+                || {},
+            )
+        }),
+        Scenario::Random { base, tip } => py.detach(|| {
+            run_trials(
+                |s| random_robot(&urdf, &base, &tip, tool, sigma_pos, sigma_rot, s),
+                &opts,
+                &methods,
+                seed,
+                trials,
+                || {},
+            )
+        }),
     }
     .map_err(|e| LibError::from(e).into_py(py))?;
     let json = py.import("json")?;

@@ -11,9 +11,12 @@
 
 mod arrays;
 mod calib;
+mod calib_arrays;
+mod calib_files;
 mod checks;
 mod errors;
 mod extra;
+mod flow;
 mod options;
 mod robot;
 
@@ -25,8 +28,8 @@ fn _urdfcal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::Robot>()?;
     m.add_class::<robot::Chain>()?;
     m.add_class::<calib::Calibration>()?;
-    m.add_function(wrap_pyfunction!(calib::calibrate, m)?)?;
-    m.add_function(wrap_pyfunction!(calib::calibrate_files, m)?)?;
+    m.add_function(wrap_pyfunction!(calib_arrays::calibrate, m)?)?;
+    m.add_function(wrap_pyfunction!(calib_files::calibrate_files, m)?)?;
     extra::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

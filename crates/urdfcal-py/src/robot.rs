@@ -2,16 +2,17 @@
 //! kinematics and Jacobians on `(N, dof)` arrays, computed with the GIL released and
 //! without per-pose Python overhead (one call for all rows).
 
-use crate::arrays::{matrix, rows};
+use crate::arrays::matrix;
 use crate::errors::LibError;
 use nalgebra::{Matrix3xX, Vector3};
 use numpy::{PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::sync::Arc;
+use urdfcal::model::hint::{self, Naming};
 use urdfcal::model::{Chain as LibChain, ChainError, Kinematics, Motion};
 use urdfcal::params::Registry;
-use urdfcal::urdf::{JointKind, Urdf};
+use urdfcal::urdf::Urdf;
 use urdfcal::Params;
 
 /// A robot description read from a URDF (expand xacro first).
@@ -34,7 +35,7 @@ impl Robot {
         let urdf = py
             .detach(|| Urdf::from_file(&path))
             .map_err(|e| LibError::from(e).into_py(py))?;
-        crate::checks::urdf(&urdf).map_err(|e| e.into_py(py))?;
+        crate::checks::urdf(py, &urdf)?;
         Ok(Robot {
             urdf: Arc::new(urdf),
             embedded: false,
@@ -46,7 +47,7 @@ impl Robot {
     #[pyo3(signature = (xml, file_name = "<string>"))]
     fn from_string(py: Python<'_>, xml: &str, file_name: &str) -> PyResult<Robot> {
         let urdf = Urdf::parse(xml, file_name).map_err(|e| LibError::from(e).into_py(py))?;
-        crate::checks::urdf(&urdf).map_err(|e| e.into_py(py))?;
+        crate::checks::urdf(py, &urdf)?;
         Ok(Robot {
             urdf: Arc::new(urdf),
             embedded: false,
@@ -123,131 +124,27 @@ impl Robot {
     }
 }
 
-/// Largest plausible tool coordinate (metres), as the CLI's `--tool` check.
-const MAX_COORD_M: f64 = 100.0;
-
-/// The base and tip links: given, or the CLI's defaults (`common.rs::chain_ends`).
+/// The base and tip links: given, or the CLI's defaults
+/// ([`urdfcal::model::hint::chain_ends`]), the hint naming the keyword arguments.
 pub fn chain_ends(
     urdf: &Urdf,
     embedded: bool,
     base: Option<String>,
     tip: Option<String>,
 ) -> Result<(String, String), LibError> {
-    let base = match (base, embedded) {
-        (Some(b), _) => b,
-        (None, true) => urdfcal::model::BAXTER_LEFT_BASE.to_string(),
-        (None, false) => {
-            let roots = urdf.root_links();
-            match roots.as_slice() {
-                [r] => below_free_joints(urdf, r),
-                _ => {
-                    return Err(LibError::Other(
-                        "ChainError",
-                        format!(
-                            "{}: has {} root links: {}",
-                            urdf.file_name,
-                            roots.len(),
-                            roots.join(", ")
-                        ),
-                        Some("choose the chain's base with base=LINK".into()),
-                    ))
-                }
-            }
-        }
-    };
-    let tip = match (tip, embedded) {
-        (Some(t), _) => t,
-        (None, true) => urdfcal::model::BAXTER_LEFT_TIP.to_string(),
-        (None, false) => {
-            let leaves = urdf.leaves_below(&base);
-            match leaves.as_slice() {
-                [l] => l.clone(),
-                _ => {
-                    return Err(LibError::Other(
-                        "ChainError",
-                        format!(
-                            "{}: {} leaf links below '{base}': {}",
-                            urdf.file_name,
-                            leaves.len(),
-                            name_list(&leaves)
-                        ),
-                        Some("choose the chain's tip with tip=LINK".into()),
-                    ))
-                }
-            }
-        }
-    };
-    Ok((base, tip))
+    hint::chain_ends(urdf, embedded, base.as_deref(), tip.as_deref())
+        .map(|e| (e.base, e.tip))
+        .map_err(|e| {
+            let h = e.hint(Naming::Keywords);
+            LibError::Other("ChainError", e.to_string(), Some(h))
+        })
 }
 
-/// Below a floating or planar root joint: its child (as the CLI).
-fn below_free_joints(urdf: &Urdf, root: &str) -> String {
-    let mut base = root.to_string();
-    loop {
-        let children: Vec<_> = urdf.child_joints(&base).collect();
-        match children.as_slice() {
-            [j] if matches!(j.kind, JointKind::Floating | JointKind::Planar) => {
-                base = j.child.clone()
-            }
-            _ => return base,
-        }
-    }
-}
-
-/// At most 25 names, then "and N more" (as the CLI).
-fn name_list<S: AsRef<str>>(names: &[S]) -> String {
-    let shown: Vec<String> = names
-        .iter()
-        .take(25)
-        .map(|s| format!("'{}'", s.as_ref()))
-        .collect();
-    let more = names.len().saturating_sub(25);
-    if more > 0 {
-        format!("{} and {more} more", shown.join(", "))
-    } else {
-        shown.join(", ")
-    }
-}
-
-/// A chain error with the CLI's hint (`common.rs::chain_error`), naming the keyword
-/// arguments instead of the flags.
-fn chain_error(urdf: &Urdf, base: &str, e: ChainError) -> LibError {
-    let below = || urdf.descendants(base);
-    let hint = match &e {
-        ChainError::UnknownLink { role: "base", .. } => Some(format!(
-            "choose base= among the links of {}; root link(s): {}",
-            urdf.file_name,
-            name_list(&urdf.root_links())
-        )),
-        ChainError::UnknownLink { .. } => Some(match below().as_slice() {
-            [] => format!("no link hangs below the base '{base}': choose another base="),
-            links => format!(
-                "choose tip= among the links reachable from '{base}': {}",
-                name_list(links)
-            ),
-        }),
-        ChainError::NoPath { tip, .. } if urdf.descendants(tip).iter().any(|l| l == base) => {
-            Some("swap base= and tip=".to_string())
-        }
-        ChainError::NoPath { reachable, .. } if reachable.is_empty() => Some(format!(
-            "no link hangs below the base '{base}': choose another base="
-        )),
-        ChainError::UnsupportedJoint { joint, .. } => {
-            let below = urdf
-                .joint(joint)
-                .map(|j| j.child.clone())
-                .unwrap_or_default();
-            Some(format!(
-                "a chain cannot contain the {} joint '{joint}': start it below, with base='{below}'",
-                urdf.joint(joint).map_or("floating", |j| j.kind.as_str())
-            ))
-        }
-        ChainError::NoPath { .. } => Some(format!(
-            "choose tip= among the links reachable from '{base}' (listed above)"
-        )),
-        _ => None,
-    };
-    LibError::Chain(e, hint)
+/// A chain error with the CLI's hint ([`urdfcal::model::hint::chain_hint`]), naming the
+/// keyword arguments instead of the flags.
+pub fn chain_error(urdf: &Urdf, base: &str, e: ChainError) -> LibError {
+    let h = hint::chain_hint(urdf, base, &e, Naming::Keywords);
+    LibError::Chain(e, h)
 }
 
 /// A serial chain of a robot with a tool point: names, forward kinematics, Jacobians.
@@ -270,10 +167,7 @@ impl Chain {
         chain: Arc<LibChain>,
         tool: Vector3<f64>,
     ) -> PyResult<Chain> {
-        if let Some(v) = tool
-            .iter()
-            .find(|v| !(v.is_finite() && v.abs() <= MAX_COORD_M))
-        {
+        if let Some(v) = urdfcal::plausible::beyond_coord(tool.as_slice()) {
             return Err(crate::errors::option(
                 py,
                 format!("tool: coordinate {v} m is beyond the plausibility limit of 100 m"),
@@ -293,6 +187,33 @@ impl Chain {
             kin,
         })
     }
+}
+
+/// Tool positions (x, y, z per row) with `kin` of the joint vectors `q` (an `(N, dof)`
+/// array of `chain`'s joints, checked by [`crate::checks::joint_rows`]), computed
+/// without the GIL; and N.
+pub fn tool_positions(
+    py: Python<'_>,
+    kin: &Kinematics,
+    chain: &LibChain,
+    q: &Bound<'_, PyAny>,
+) -> PyResult<(Vec<f64>, usize)> {
+    let (qs, n) = crate::checks::joint_rows(q, "q", chain)?;
+    let mut out = vec![0.0; 3 * n];
+    let (slice, dof) = (qs.as_slice(), chain.dof());
+    py.detach(|| positions(kin, slice, dof, &mut out));
+    Ok((out, n))
+}
+
+/// [`tool_positions`] as an `(N, 3)` array.
+pub fn tool_array<'py>(
+    py: Python<'py>,
+    kin: &Kinematics,
+    chain: &LibChain,
+    q: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (out, n) = tool_positions(py, kin, chain, q)?;
+    matrix(py, out, n, 3)
 }
 
 /// Tool positions of all rows of `qs` (row-major, `dof` columns) into `out` (3 per row).
@@ -427,13 +348,7 @@ impl Chain {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let dof = self.chain.dof();
-        let (qs, n, _) = rows(q, "q", Some(dof), "one joint vector per row")?;
-        let mut out = vec![0.0; 3 * n];
-        let slice = qs.as_slice();
-        let kin = &self.kin;
-        py.detach(|| positions(kin, slice, dof, &mut out));
-        matrix(py, out, n, 3)
+        tool_array(py, &self.kin, &self.chain, q)
     }
 
     /// Tool frames: ``q`` ``(N, dof)`` -> ``(N, 7)``: the tool point (x, y, z, metres)
@@ -444,7 +359,7 @@ impl Chain {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let dof = self.chain.dof();
-        let (qs, n, _) = rows(q, "q", Some(dof), "one joint vector per row")?;
+        let (qs, n) = crate::checks::joint_rows(q, "q", &self.chain)?;
         let mut out = vec![0.0; 7 * n];
         let slice = qs.as_slice();
         let (kin, tool) = (&self.kin, &self.tool);
@@ -460,7 +375,7 @@ impl Chain {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let dof = self.chain.dof();
-        let (qs, n, _) = rows(q, "q", Some(dof), "one joint vector per row")?;
+        let (qs, n) = crate::checks::joint_rows(q, "q", &self.chain)?;
         let p = self.kin.n_params();
         let mut out = vec![0.0; n * 3 * p];
         let slice = qs.as_slice();

@@ -47,7 +47,9 @@ impl std::fmt::Display for Finding {
 
 /// The first coordinate of `v` beyond [`MAX_COORD_M`] (or not finite).
 pub fn beyond_coord(v: &[f64]) -> Option<f64> {
-    v.iter().copied().find(|x| !(x.abs() <= MAX_COORD_M))
+    v.iter()
+        .copied()
+        .find(|x| !x.is_finite() || x.abs() > MAX_COORD_M)
 }
 
 /// Refuses a URDF with a joint origin coordinate beyond [`MAX_COORD_M`] or an origin
