@@ -17,6 +17,20 @@ fn data(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// `urdfcal import --joint-states JOINT_STATES --tracker TRACKER --out OUT` (`tracker`
+/// a fixture's name).
+fn import(joint_states: &Path, tracker: &str, out: &Path) -> Command {
+    let mut c = urdfcal();
+    c.arg("import")
+        .arg("--joint-states")
+        .arg(joint_states)
+        .arg("--tracker")
+        .arg(data(tracker))
+        .arg("--out")
+        .arg(out);
+    c
+}
+
 /// `(joint values, x, y, z, sigma)` of every row of a poses file.
 fn poses(p: &Path) -> Vec<(Vec<f64>, [f64; 3], f64)> {
     let text = std::fs::read_to_string(p).unwrap();
@@ -56,15 +70,8 @@ fn schedule() -> Vec<(usize, Vec<f64>, [f64; 3])> {
 fn import_of_the_bag_is_the_schedule_and_calibrates() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("imported.csv");
-    urdfcal()
-        .arg("import")
-        .arg("--joint-states")
-        .arg(data("bag"))
-        .arg("--tracker")
-        .arg(data("tracker_mm.csv"))
+    import(&data("bag"), "tracker_mm.csv", &out)
         .args(["--units", "mm", "--time-offset", "1766361590"])
-        .arg("--out")
-        .arg(&out)
         .assert()
         .success()
         .stderr(contains("602 joint-state samples"))
@@ -112,14 +119,7 @@ fn import_of_the_bag_is_the_schedule_and_calibrates() {
 fn import_of_the_rostopic_csv_gives_the_first_poses() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("p.csv");
-    urdfcal()
-        .arg("import")
-        .arg("--joint-states")
-        .arg(data("joint_states.csv"))
-        .arg("--tracker")
-        .arg(data("tracker.csv"))
-        .arg("--out")
-        .arg(&out)
+    import(&data("joint_states.csv"), "tracker.csv", &out)
         .assert()
         .success()
         .stderr(contains("4 poses from 4 stationary windows"));
@@ -138,14 +138,8 @@ fn import_refusals_name_the_cause() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("p.csv");
     // No offset: nothing falls in a window.
-    urdfcal()
-        .arg("import")
-        .arg("--joint-states")
-        .arg(data("bag"))
-        .arg("--tracker")
-        .arg(data("tracker_mm.csv"))
-        .args(["--units", "mm", "--out"])
-        .arg(&out)
+    import(&data("bag"), "tracker_mm.csv", &out)
+        .args(["--units", "mm"])
         .assert()
         .code(2)
         .stderr(contains("nothing to import: none of the 597 samples"))
@@ -153,14 +147,8 @@ fn import_refusals_name_the_cause() {
             "hint: the tracker's times must be on the joint states' clock: --time-offset",
         ));
     // A dwell longer than every stop.
-    urdfcal()
-        .arg("import")
-        .arg("--joint-states")
-        .arg(data("bag"))
-        .arg("--tracker")
-        .arg(data("tracker.csv"))
-        .args(["--dwell", "5", "--out"])
-        .arg(&out)
+    import(&data("bag"), "tracker.csv", &out)
+        .args(["--dwell", "5"])
         .assert()
         .code(2)
         .stderr(contains("no stationary window: the longest time"))
@@ -169,14 +157,7 @@ fn import_refusals_name_the_cause() {
     let bag = dir.path().join("old_bag");
     std::fs::create_dir(&bag).unwrap();
     std::fs::write(bag.join("metadata.yaml"), "storage_identifier: sqlite3\n").unwrap();
-    urdfcal()
-        .arg("import")
-        .arg("--joint-states")
-        .arg(&bag)
-        .arg("--tracker")
-        .arg(data("tracker.csv"))
-        .arg("--out")
-        .arg(&out)
+    import(&bag, "tracker.csv", &out)
         .assert()
         .code(2)
         .stderr(contains("sqlite3"))

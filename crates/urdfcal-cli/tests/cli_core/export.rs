@@ -11,27 +11,16 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use urdfcal::urdf::Urdf;
 
-/// A simulated data set in `d` (nominal.urdf, identify.csv, validate.csv, ...).
-fn simulate(d: &Path) {
-    urdfcal()
-        .arg("simulate")
-        .arg("--out")
-        .arg(d)
-        .args(["--n-identify", "40", "--n-validate", "15"])
-        .assert()
-        .success();
-}
-
-fn calibrate(d: &Path) -> assert_cmd::Command {
+/// `urdfcal apply --urdf D/URDF --corrections D/CORRECTIONS --out D/OUT`.
+fn apply(d: &Path, urdf: &str, corrections: &str, out: &str) -> assert_cmd::Command {
     let mut c = urdfcal();
-    c.arg("calibrate")
+    c.arg("apply")
         .arg("--urdf")
-        .arg(d.join("nominal.urdf"))
-        .args(["--tip", "left_hand_link"])
-        .arg("--poses")
-        .arg(d.join("identify.csv"))
-        .arg("--validate")
-        .arg(d.join("validate.csv"));
+        .arg(d.join(urdf))
+        .arg("--corrections")
+        .arg(d.join(corrections))
+        .arg("--out")
+        .arg(d.join(out));
     c
 }
 
@@ -153,14 +142,7 @@ fn calibrate_writes_every_form_and_they_equal_the_patched_urdf() {
     assert_props_equal_origins(&yaml_props(&yaml), &origins, |j| j.to_string());
 
     // apply with the report's corrections writes the same values.
-    urdfcal()
-        .arg("apply")
-        .arg("--urdf")
-        .arg(d.join("nominal.urdf"))
-        .arg("--corrections")
-        .arg(d.join("r.json"))
-        .arg("--out")
-        .arg(d.join("applied.urdf"))
+    apply(d, "nominal.urdf", "r.json", "applied.urdf")
         .arg("--xacro-properties")
         .arg(d.join("applied.xacro"))
         .arg("--yaml")
@@ -255,28 +237,11 @@ fn the_new_outputs_never_name_an_input_or_another_output() {
     c.arg("--out").arg(d.join("a.urdf"));
     c.arg("--yaml").arg(d.join("nominal.urdf"));
     refused(d, c, ("--yaml", "--urdf"));
-    let mut c = urdfcal();
-    c.arg("apply")
-        .arg("--urdf")
-        .arg(d.join("nominal.urdf"))
-        .arg("--corrections")
-        .arg(d.join("truth.json"))
-        .arg("--out")
-        .arg(d.join("a.urdf"))
-        .arg("--yaml")
-        .arg(d.join("truth.json"));
+    let mut c = apply(d, "nominal.urdf", "truth.json", "a.urdf");
+    c.arg("--yaml").arg(d.join("truth.json"));
     refused(d, c, ("--yaml", "--corrections"));
-    let mut c = urdfcal();
-    c.arg("compare")
-        .arg("--urdf")
-        .arg(d.join("nominal.urdf"))
-        .args(["--tip", "left_hand_link"])
-        .arg("--poses")
-        .arg(d.join("identify.csv"))
-        .arg("--validate")
-        .arg(d.join("validate.csv"))
-        .arg("--markdown")
-        .arg(d.join("validate.csv"));
+    let mut c = on_simulated("compare", d);
+    c.arg("--markdown").arg(d.join("validate.csv"));
     refused(d, c, ("--markdown", "--validate"));
 }
 
@@ -303,15 +268,8 @@ fn apply_two(d: &Path, names: (&str, &str)) -> assert_cmd::Command {
         names.0, names.1
     );
     std::fs::write(d.join("c.json"), corr).unwrap();
-    let mut c = urdfcal();
-    c.arg("apply")
-        .arg("--urdf")
-        .arg(d.join("r.urdf"))
-        .arg("--corrections")
-        .arg(d.join("c.json"))
-        .arg("--out")
-        .arg(d.join("out.urdf"))
-        .arg("--xacro-properties")
+    let mut c = apply(d, "r.urdf", "c.json", "out.urdf");
+    c.arg("--xacro-properties")
         .arg(d.join("p.xacro"))
         .arg("--yaml")
         .arg(d.join("p.yaml"));

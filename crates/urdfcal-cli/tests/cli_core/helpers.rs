@@ -112,3 +112,42 @@ pub fn files_in(dir: &Path) -> Vec<String> {
     names.sort();
     names
 }
+
+/// A simulated data set in `d` (`urdfcal simulate`: nominal.urdf, identify.csv,
+/// validate.csv, ...), 40 identification and 15 validation poses, with the flags
+/// `extra`.
+pub fn simulate_with(d: &Path, extra: &[&str]) {
+    urdfcal()
+        .arg("simulate")
+        .arg("--out")
+        .arg(d)
+        .args(["--n-identify", "40", "--n-validate", "15"])
+        .args(extra)
+        .assert()
+        .success();
+}
+
+/// [`simulate_with`] without further flags.
+pub fn simulate(d: &Path) {
+    simulate_with(d, &[]);
+}
+
+/// `urdfcal COMMAND` (calibrate, compare) on the data set of [`simulate`] in `d`: its
+/// nominal URDF, the chain to `left_hand_link`, its identification and validation poses.
+pub fn on_simulated(command: &str, d: &Path) -> assert_cmd::Command {
+    let mut c = urdfcal();
+    c.arg(command)
+        .arg("--urdf")
+        .arg(d.join("nominal.urdf"))
+        .args(["--tip", "left_hand_link"])
+        .arg("--poses")
+        .arg(d.join("identify.csv"))
+        .arg("--validate")
+        .arg(d.join("validate.csv"));
+    c
+}
+
+/// [`on_simulated`] `calibrate`.
+pub fn calibrate(d: &Path) -> assert_cmd::Command {
+    on_simulated("calibrate", d)
+}

@@ -4,7 +4,6 @@
 //! check is `tests/browser/check.mjs` (in `.ci/run`).
 
 use super::helpers::*;
-use std::path::Path;
 
 fn inline_svgs(html: &str) -> usize {
     let mut n = 0;
@@ -28,30 +27,12 @@ fn self_contained(html: &str) {
     }
 }
 
-fn simulate(d: &Path) {
-    urdfcal()
-        .arg("simulate")
-        .arg("--out")
-        .arg(d)
-        .args(["--n-identify", "40", "--n-validate", "15"])
-        .assert()
-        .success();
-}
-
 #[test]
 fn calibrate_and_compare_write_a_self_contained_page_with_the_report_numbers() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
     simulate(d);
-    urdfcal()
-        .arg("calibrate")
-        .arg("--urdf")
-        .arg(d.join("nominal.urdf"))
-        .args(["--tip", "left_hand_link"])
-        .arg("--poses")
-        .arg(d.join("identify.csv"))
-        .arg("--validate")
-        .arg(d.join("validate.csv"))
+    calibrate(d)
         .arg("--out")
         .arg(d.join("o.urdf"))
         .arg("--report")
@@ -72,15 +53,7 @@ fn calibrate_and_compare_write_a_self_contained_page_with_the_report_numbers() {
     }
     assert!(html.contains(r#"class="verdict ok""#) || html.contains(r#"class="verdict warn""#));
 
-    let c = urdfcal()
-        .arg("compare")
-        .arg("--urdf")
-        .arg(d.join("nominal.urdf"))
-        .args(["--tip", "left_hand_link"])
-        .arg("--poses")
-        .arg(d.join("identify.csv"))
-        .arg("--validate")
-        .arg(d.join("validate.csv"))
+    let c = on_simulated("compare", d)
         .arg("--json")
         .arg("--html")
         .arg(d.join("c.html"))
@@ -130,23 +103,8 @@ fn demo_writes_html_and_markdown() {
 fn with_several_targets_the_residuals_are_drawn_per_target() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
-    urdfcal()
-        .arg("simulate")
-        .arg("--out")
-        .arg(d)
-        .args(["--n-identify", "40", "--n-validate", "15"])
-        .args(["--targets", "A=0,0,0.1,B=0.05,0,0.1"])
-        .assert()
-        .success();
-    urdfcal()
-        .arg("calibrate")
-        .arg("--urdf")
-        .arg(d.join("nominal.urdf"))
-        .args(["--tip", "left_hand_link"])
-        .arg("--poses")
-        .arg(d.join("identify.csv"))
-        .arg("--validate")
-        .arg(d.join("validate.csv"))
+    simulate_with(d, &["--targets", "A=0,0,0.1,B=0.05,0,0.1"]);
+    calibrate(d)
         .arg("--out")
         .arg(d.join("o.urdf"))
         .arg("--html")
