@@ -131,3 +131,40 @@ def test_calibrate_files_chain_error_has_the_hint(work):
         urdfcal.calibrate_files(urdf=work / "nominal.urdf", base="base", tip="left_wrst",
                                 poses=work / "identify.csv")
     assert e.value.hint.startswith("choose tip= among the links reachable from 'base': ")
+
+
+def sweeps_arrays(path, chain):
+    """The sweeps CSV as the dict of arrays `calibrate(sweeps=...)` takes."""
+    import csv
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    d = {
+        "joint": [r["joint"] for r in rows],
+        "q": np.array([[float(r[j]) for j in chain.joint_names] for r in rows]),
+        "x": np.array([[float(r[c]) for c in "xyz"] for r in rows]),
+    }
+    if "target" in rows[0]:
+        d["target"] = [r["target"] for r in rows]
+    return d
+
+
+def test_sweeps_as_arrays_equal_the_file(work):
+    from test_calibrate import read_poses, tool_of
+    chain = urdfcal.Robot.from_file(work / "nominal.urdf").chain("base", "left_wrist",
+                                                                 tool=tool_of(work))
+    q, x, s = read_poses(work / "identify.csv")
+    sw = sweeps_arrays(work / "sweeps.csv", chain)
+    for method in ("axis", "lm"):
+        a = urdfcal.calibrate(chain, q, x, sigma=s, method=method, sweeps=sw, force=True)
+        f = urdfcal.calibrate(chain, q, x, sigma=s, method=method, sweeps=work / "sweeps.csv",
+                              force=True)
+        assert a.estimated == f.estimated
+        assert np.array_equal(a.parameter_vector, f.parameter_vector), method
+    bad = dict(sw, q=sw["q"].copy())
+    bad["q"][3, 0] = 5e4
+    with pytest.raises(urdfcal.DataError, match=r"sweeps q\[3, 0\]"):
+        urdfcal.calibrate(chain, q, x, method="axis", sweeps=bad)
+    with pytest.raises(urdfcal.OptionError, match="one of each per measured point"):
+        urdfcal.calibrate(chain, q, x, method="axis", sweeps=dict(sw, joint=sw["joint"][:-1]))
+    with pytest.raises(urdfcal.OptionError, match="a CSV path or a dict"):
+        urdfcal.calibrate(chain, q, x, method="axis", sweeps={"q": sw["q"]})

@@ -129,7 +129,7 @@ def calibrate(
     sigma: Union[None, float, _Array] = None,
     method: Optional[str] = None,
     params: Union[None, str, Sequence[str]] = None,
-    sweeps: Optional[_Path] = None,
+    sweeps: Union[None, _Path, Dict[str, Any]] = None,
     validate: Optional[Tuple[_Array, _Array]] = None,
     force: bool = False,
     **options: Any,
