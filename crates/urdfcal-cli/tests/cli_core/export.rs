@@ -117,8 +117,8 @@ fn assert_props_equal_origins(
 fn calibrate_writes_every_form_and_they_equal_the_patched_urdf() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    simulate(d);
-    calibrate(d)
+    simulate_into(d);
+    calibrate_simulated(d)
         .arg("--out")
         .arg(d.join("cal.urdf"))
         .arg("--report")
@@ -219,21 +219,21 @@ fn refused(d: &Path, mut cmd: assert_cmd::Command, flags: (&str, &str)) {
 fn the_new_outputs_never_name_an_input_or_another_output() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    simulate(d);
-    let mut c = calibrate(d);
+    simulate_into(d);
+    let mut c = calibrate_simulated(d);
     c.arg("--out").arg(d.join("a.urdf"));
     c.arg("--markdown").arg(d.join("identify.csv"));
     refused(d, c, ("--markdown", "--poses"));
-    let mut c = calibrate(d);
+    let mut c = calibrate_simulated(d);
     c.arg("--out").arg(d.join("a.urdf"));
     c.arg("--xacro-properties").arg(d.join("a.urdf"));
     refused(d, c, ("--xacro-properties", "--out"));
-    let mut c = calibrate(d);
+    let mut c = calibrate_simulated(d);
     c.arg("--out").arg(d.join("a.urdf"));
     c.arg("--markdown").arg(d.join("s.md"));
     c.arg("--yaml").arg(d.join("s.md"));
     refused(d, c, ("--yaml", "--markdown"));
-    let mut c = calibrate(d);
+    let mut c = calibrate_simulated(d);
     c.arg("--out").arg(d.join("a.urdf"));
     c.arg("--yaml").arg(d.join("nominal.urdf"));
     refused(d, c, ("--yaml", "--urdf"));
@@ -326,7 +326,7 @@ fn compare_args(d: &Path) -> String {
 fn no_progress_when_stderr_is_not_a_terminal_or_with_quiet() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    simulate(d);
+    simulate_into(d);
     for quiet in [false, true] {
         let mut c = urdfcal();
         if quiet {

@@ -116,7 +116,7 @@ pub fn files_in(dir: &Path) -> Vec<String> {
 /// A simulated data set in `d` (`urdfcal simulate`: nominal.urdf, identify.csv,
 /// validate.csv, ...), 40 identification and 15 validation poses, with the flags
 /// `extra`.
-pub fn simulate_with(d: &Path, extra: &[&str]) {
+pub fn simulate_into_with(d: &Path, extra: &[&str]) {
     urdfcal()
         .arg("simulate")
         .arg("--out")
@@ -127,12 +127,12 @@ pub fn simulate_with(d: &Path, extra: &[&str]) {
         .success();
 }
 
-/// [`simulate_with`] without further flags.
-pub fn simulate(d: &Path) {
-    simulate_with(d, &[]);
+/// [`simulate_into_with`] without further flags.
+pub fn simulate_into(d: &Path) {
+    simulate_into_with(d, &[]);
 }
 
-/// `urdfcal COMMAND` (calibrate, compare) on the data set of [`simulate`] in `d`: its
+/// `urdfcal COMMAND` (calibrate, compare) on the data set of [`simulate_into`] in `d`: its
 /// nominal URDF, the chain to `left_hand_link`, its identification and validation poses.
 pub fn on_simulated(command: &str, d: &Path) -> assert_cmd::Command {
     let mut c = urdfcal();
@@ -148,6 +148,6 @@ pub fn on_simulated(command: &str, d: &Path) -> assert_cmd::Command {
 }
 
 /// [`on_simulated`] `calibrate`.
-pub fn calibrate(d: &Path) -> assert_cmd::Command {
+pub fn calibrate_simulated(d: &Path) -> assert_cmd::Command {
     on_simulated("calibrate", d)
 }

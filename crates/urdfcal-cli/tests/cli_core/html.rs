@@ -31,8 +31,8 @@ fn self_contained(html: &str) {
 fn calibrate_and_compare_write_a_self_contained_page_with_the_report_numbers() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
-    simulate(d);
-    calibrate(d)
+    simulate_into(d);
+    calibrate_simulated(d)
         .arg("--out")
         .arg(d.join("o.urdf"))
         .arg("--report")
@@ -103,8 +103,8 @@ fn demo_writes_html_and_markdown() {
 fn with_several_targets_the_residuals_are_drawn_per_target() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
-    simulate_with(d, &["--targets", "A=0,0,0.1,B=0.05,0,0.1"]);
-    calibrate(d)
+    simulate_into_with(d, &["--targets", "A=0,0,0.1,B=0.05,0,0.1"]);
+    calibrate_simulated(d)
         .arg("--out")
         .arg(d.join("o.urdf"))
         .arg("--html")
