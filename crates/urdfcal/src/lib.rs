@@ -27,6 +27,9 @@
 //! 13. [`compensate`]: after a calibration, the joint commands that make the
 //!     calibrated arm reach given targets (damped least-squares inverse kinematics).
 //!
+//! Beside them, [`plausible`] holds the plausibility limits on inputs (origins, joint
+//! values, σ) and the warnings about a URDF read anyway (xacro, missing `<limit>`).
+//!
 //! Each stage imports only from the stages above it. A dependable SVD (nalgebra 0.34's
 //! is not) and the spelling of option values are private helpers.
 //!
@@ -65,6 +68,7 @@ pub mod model;
 mod names;
 pub mod params;
 pub mod plan;
+pub mod plausible;
 pub mod problem;
 pub mod report;
 pub mod robots;
