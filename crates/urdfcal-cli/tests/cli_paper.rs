@@ -27,3 +27,5 @@ mod relin;
 mod simulate;
 #[path = "cli_paper/twin.rs"]
 mod twin;
+#[path = "cli_paper/twin_study.rs"]
+mod twin_study;

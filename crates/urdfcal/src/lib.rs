@@ -24,6 +24,11 @@
 //!     best (D-optimal, O4) and the axis method's sweep schedule.
 //! 12. [`export`]: the result as text for people and robot descriptions: a Markdown
 //!     summary, xacro properties, YAML.
+//! 13. [`compensate`]: after a calibration, the joint commands that make the
+//!     calibrated arm reach given targets (damped least-squares inverse kinematics).
+//!
+//! Beside them, [`plausible`] holds the plausibility limits on inputs (origins, joint
+//! values, σ) and the warnings about a URDF read anyway (xacro, missing `<limit>`).
 //!
 //! Each stage imports only from the stages above it. A dependable SVD (nalgebra 0.34's
 //! is not) and the spelling of option values are private helpers.
@@ -54,6 +59,7 @@
 
 pub mod axis;
 pub mod calibrate;
+pub mod compensate;
 pub mod data;
 pub mod estimate;
 pub mod export;
@@ -62,6 +68,7 @@ pub mod model;
 mod names;
 pub mod params;
 pub mod plan;
+pub mod plausible;
 pub mod problem;
 pub mod report;
 pub mod robots;
