@@ -23,6 +23,12 @@
 //! errors relative to the user's nominal rpy): a rotation coordinate the analysis fixed
 //! then changes by the second-order amount the symmetry needs.
 //!
+//! A converged pass that does not lower the cost by more than the noise
+//! ([`SIGNIFICANT_CHI2`] units of χ² in the smaller of the stated and the previous
+//! fit's a-posteriori σ) is discarded too and ends the loop: the previous fit, its
+//! analysis and its held list stand. On noisy data the first-order-symmetry error is
+//! far below the noise, so the first fit is reported as without re-linearisation.
+//!
 //! A pass whose LM does not converge is discarded (its leg stays in the summary) and
 //! ends the loop: the result is the last converged fit.
 //!
@@ -54,6 +60,10 @@ pub const STEP_TOL: f64 = 1e-12;
 
 /// A pass that lowers the cost by no more than this fraction ends the re-linearisation.
 pub const COST_TOL: f64 = 1e-12;
+
+/// A pass is kept only when it lowers χ² (`2·cost`, in units of the smaller of the
+/// stated σ and the previous fit's a-posteriori σ) by more than this.
+pub const SIGNIFICANT_CHI2: f64 = 1.0;
 
 /// Iterations of a trial pass (one that frees a near-unidentifiable parameter).
 pub const TRIAL_ITERATIONS: usize = 30;
@@ -93,6 +103,16 @@ pub(super) struct Passes {
 fn scale_of(rep: &LmReport) -> f64 {
     let dof = rep.rows.saturating_sub(rep.rank).max(1);
     (2.0 * rep.cost / dof as f64).sqrt()
+}
+
+/// Whether a pass reaching `cost` improves on the fit `previous` by more than the
+/// noise: by more than [`SIGNIFICANT_CHI2`] units of χ² in the smaller of the stated σ
+/// and the previous fit's a-posteriori σ (`s² = 2 cost / (rows − rank)`):
+/// `previous.cost − cost > SIGNIFICANT_CHI2 · min(1, s²) / 2` (see the module docs).
+fn significant(previous: &LmReport, cost: f64) -> bool {
+    let dof = previous.rows.saturating_sub(previous.rank).max(1);
+    let s2 = 2.0 * previous.cost / dof as f64;
+    previous.cost - cost > SIGNIFICANT_CHI2 * s2.min(1.0) / 2.0
 }
 
 /// Whether folding `params` into the nominal frames would change a fit of `kept`: some
@@ -166,6 +186,8 @@ pub(super) fn relinearise(
             (0..layout.n_joints).any(|j| (layout.dphi(j)..layout.dphi(j) + 3).contains(&p.0))
         });
     let first_converged = fit.rep.termination.converged();
+    // What the last accepted fit was reported with: an insignificant pass restores it.
+    let mut accepted_held = (out.held.clone(), out.weak.clone());
     while out.passes < MAX_PASSES
         && first_converged
         && !on_rotation
@@ -202,7 +224,7 @@ pub(super) fn relinearise(
             .near_unidentifiable
             .iter()
             .filter_map(|n| registry.index_of(&n.name))
-            .filter(|i| !first_kept.contains(i) && sel.kept.contains(i))
+            .filter(|i| !first_kept.contains(i) && !after_fit.contains(i) && sel.kept.contains(i))
             .collect();
         let sel = explain_fixed(&chain, sel);
         let mut kept: Vec<usize> = sel
@@ -271,6 +293,18 @@ pub(super) fn relinearise(
             break;
         }
         out.passes += 1;
+        let previous_cost = fit.rep.cost;
+        if !significant(&fit.rep, rep.cost) {
+            // The pass's gain is within the noise: the previous fit (and its analysis)
+            // stands, the parameters this pass held are not reported.
+            out.changes.push(
+                kept.iter()
+                    .map(|&i| (p[i] - start[i]).abs())
+                    .fold(0.0, f64::max),
+            );
+            (out.held, out.weak) = accepted_held;
+            break;
+        }
         let change = kept
             .iter()
             .map(|&i| (p[i] - start[i]).abs())
@@ -290,13 +324,13 @@ pub(super) fn relinearise(
         if let Some(c) = rep.covariance.as_mut() {
             *c = user_covariance(layout, &user, &p, &kept, c);
         }
-        let previous_cost = fit.rep.cost;
         *fit = Fit {
             params: user,
             kept,
             rep,
         };
         out.selection = Some(sel);
+        accepted_held = (out.held.clone(), out.weak.clone());
         if change <= STEP_TOL * scale || previous_cost - fit.rep.cost <= COST_TOL * previous_cost {
             break;
         }
