@@ -25,7 +25,8 @@
 //!
 //! A converged pass that does not lower the cost by more than the noise
 //! ([`SIGNIFICANT_CHI2`] units of χ² in the smaller of the stated and the previous
-//! fit's a-posteriori σ) is discarded too and ends the loop: the previous fit, its
+//! fit's a-posteriori σ; unless the previous fit is exact, to [`EXACT_SCALE`] of σ) is
+//! discarded too and ends the loop: the previous fit, its
 //! analysis and its held list stand. On noisy data the first-order-symmetry error is
 //! far below the noise, so the first fit is reported as without re-linearisation.
 //!
@@ -109,10 +110,12 @@ fn scale_of(rep: &LmReport) -> f64 {
 /// noise: by more than [`SIGNIFICANT_CHI2`] units of χ² in the smaller of the stated σ
 /// and the previous fit's a-posteriori σ (`s² = 2 cost / (rows − rank)`):
 /// `previous.cost − cost > SIGNIFICANT_CHI2 · min(1, s²) / 2` (see the module docs).
+/// When the previous fit is exact (`s ≤` [`EXACT_SCALE`]: noise-free data) there is no
+/// noise to be within, and every pass is kept.
 fn significant(previous: &LmReport, cost: f64) -> bool {
     let dof = previous.rows.saturating_sub(previous.rank).max(1);
     let s2 = 2.0 * previous.cost / dof as f64;
-    previous.cost - cost > SIGNIFICANT_CHI2 * s2.min(1.0) / 2.0
+    s2 <= EXACT_SCALE * EXACT_SCALE || previous.cost - cost > SIGNIFICANT_CHI2 * s2.min(1.0) / 2.0
 }
 
 /// Whether folding `params` into the nominal frames would change a fit of `kept`: some
