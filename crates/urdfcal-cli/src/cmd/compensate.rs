@@ -104,7 +104,14 @@ pub fn run(a: Args) -> CliResult {
         None
     };
     let report = crate::cmd::validate::read_report(&a.report)?;
-    crate::cmd::validate::check_report(&report, &a.report, &r, a.force)?;
+    crate::cmd::validate::check_report_hinting(
+        &report,
+        &a.report,
+        &r,
+        a.force,
+        "pass the nominal --urdf the report was made for (compensate starts from the \
+         nominal model, not from the URDF calibrate wrote)",
+    )?;
     let frame = match a.frame.as_str() {
         "measurement" => TargetFrame::Measurement,
         _ => TargetFrame::Base,

@@ -193,6 +193,24 @@ pub fn report_model(
 /// nominal or calibrated one. A report without fingerprints (older versions) is checked
 /// by its chain's ends only, with a note.
 pub fn check_report(report: &CalibrationReport, path: &Path, r: &Robot, force: bool) -> CliResult {
+    check_report_hinting(
+        report,
+        path,
+        r,
+        force,
+        "pass the --urdf the report was made for, or the one calibrate wrote",
+    )
+}
+
+/// [`check_report`] with `urdf_hint` as the hint for a URDF whose fingerprint the report
+/// does not know (a command that takes only one of the two URDFs says which).
+pub fn check_report_hinting(
+    report: &CalibrationReport,
+    path: &Path,
+    r: &Robot,
+    force: bool,
+    urdf_hint: &str,
+) -> CliResult {
     let chain = &r.chain;
     let file = path.display();
     let mut problems = Vec::new();
@@ -228,9 +246,7 @@ pub fn check_report(report: &CalibrationReport, path: &Path, r: &Robot, force: b
                      (their fingerprints differ){made_for}",
                     r.urdf.file_name
                 ));
-                hints.push(
-                    "pass the --urdf the report was made for, or the one calibrate wrote".into(),
-                );
+                hints.push(urdf_hint.into());
             }
         }
         None => eprintln!(

@@ -167,7 +167,11 @@ pub fn compensate() -> Vec<Case> {
             "the report of another URDF",
             "compensate --tip left_wrist --report r.json --targets t_pts.csv",
             2,
-            &["r.json", "fingerprints differ", "hint:"],
+            &[
+                "r.json",
+                "fingerprints differ",
+                "hint: pass the nominal --urdf the report was made for",
+            ],
         ),
         case(
             "not a report",

@@ -161,7 +161,12 @@ impl PoseSet {
                 .iter()
                 .flat_map(|&i| self.q[i * dof..(i + 1) * dof].iter().copied())
                 .collect(),
-            measured: idx.iter().map(|&i| self.measured[i]).collect(),
+            // A joints-only set (`read_joints`) has no measured points.
+            measured: if self.measured.is_empty() {
+                vec![]
+            } else {
+                idx.iter().map(|&i| self.measured[i]).collect()
+            },
             sigma: self
                 .sigma
                 .as_ref()
@@ -652,5 +657,14 @@ mod tests {
         assert_eq!(p.q, vec![1.0, 2.0]);
         assert!(p.measured.is_empty());
         assert_eq!(p.ignored_columns, vec!["x".to_string()]);
+    }
+
+    #[test]
+    fn a_joints_only_subset_keeps_its_rows_without_points() {
+        let p = PoseSet::read_joints("a,b\n1,2\n3,4\n5,6\n".as_bytes(), "q.csv", &JOINTS).unwrap();
+        let s = p.subset(&[2, 0]);
+        assert_eq!(s.q, vec![5.0, 6.0, 1.0, 2.0]);
+        assert!(s.measured.is_empty());
+        assert_eq!(s.lines, vec![p.lines[2], p.lines[0]]);
     }
 }
