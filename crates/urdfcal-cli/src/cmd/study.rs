@@ -42,6 +42,40 @@ pub struct Args {
 
 mod twin;
 
+/// `--html` and `--markdown` of a study (nothing when neither is given): the pages of
+/// `trials` under `title` and `subtitle`, written as one atomic group.
+fn write_pages(a: &Args, trials: &[Trial], title: &str, subtitle: &str, floor: f64) -> CliResult {
+    let md = a.markdown.as_ref().map(|p| {
+        (
+            p,
+            urdfcal::export::html::study_markdown(trials, &format!("{title}: {subtitle}"), floor),
+        )
+    });
+    let html = a.html.as_ref().map(|p| {
+        (
+            p,
+            urdfcal::export::html::study_html(
+                trials,
+                &urdfcal::export::html::StudyPage {
+                    title,
+                    subtitle,
+                    noise_floor_m: floor,
+                },
+            ),
+        )
+    });
+    let outputs: Vec<Output> = md
+        .iter()
+        .chain(&html)
+        .map(|(p, t)| Output {
+            path: p,
+            bytes: t.as_bytes(),
+            in_place: false,
+        })
+        .collect();
+    write_all(&outputs)
+}
+
 pub fn run(a: Args) -> CliResult {
     let default = if a.effects_table { 3 } else { 100 };
     let trials = a.trials.unwrap_or(default);
@@ -109,40 +143,7 @@ pub fn run(a: Args) -> CliResult {
             a.sim.noise_mm
         );
         let floor = noise_floor_mean(sigma);
-        let title = "urdfcal Monte Carlo study";
-        let md = a.markdown.as_ref().map(|p| {
-            (
-                p,
-                urdfcal::export::html::study_markdown(
-                    &trials,
-                    &format!("{title}: {subtitle}"),
-                    floor,
-                ),
-            )
-        });
-        let html = a.html.as_ref().map(|p| {
-            (
-                p,
-                urdfcal::export::html::study_html(
-                    &trials,
-                    &urdfcal::export::html::StudyPage {
-                        title,
-                        subtitle: &subtitle,
-                        noise_floor_m: floor,
-                    },
-                ),
-            )
-        });
-        let outputs: Vec<Output> = md
-            .iter()
-            .chain(&html)
-            .map(|(p, t)| Output {
-                path: p,
-                bytes: t.as_bytes(),
-                in_place: false,
-            })
-            .collect();
-        write_all(&outputs)?;
+        write_pages(&a, &trials, "urdfcal Monte Carlo study", &subtitle, floor)?;
     }
     if a.json {
         let out = json!({

@@ -2,7 +2,7 @@
 //! ([`urdfcal::calibrate::twin_study`]), and `--effects-table`.
 
 use super::{all_failed, render_with_floor, summarise, Args, Row};
-use crate::common::{write_all, CliError, CliResult, Files, Output};
+use crate::common::{CliError, CliResult, Files};
 use crate::table::Table;
 use serde_json::json;
 use urdfcal::calibrate::study::{median_band, Trial};
@@ -175,35 +175,7 @@ fn write_reports(
     }
     let subtitle = format!("{subtitle}; {ratio_line}");
     let title = "urdfcal Monte Carlo study of the digital twin";
-    let md = a.markdown.as_ref().map(|p| {
-        (
-            p,
-            urdfcal::export::html::study_markdown(trials, &format!("{title}: {subtitle}"), floor),
-        )
-    });
-    let html = a.html.as_ref().map(|p| {
-        (
-            p,
-            urdfcal::export::html::study_html(
-                trials,
-                &urdfcal::export::html::StudyPage {
-                    title,
-                    subtitle: &subtitle,
-                    noise_floor_m: floor,
-                },
-            ),
-        )
-    });
-    let outputs: Vec<Output> = md
-        .iter()
-        .chain(&html)
-        .map(|(p, t)| Output {
-            path: p,
-            bytes: t.as_bytes(),
-            in_place: false,
-        })
-        .collect();
-    write_all(&outputs)
+    super::write_pages(a, trials, title, &subtitle, floor)
 }
 
 /// The mean over trials of a method's mean error against the truth (NaN when it failed
