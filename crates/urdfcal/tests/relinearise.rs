@@ -161,14 +161,17 @@ fn noise_free_compliant_twin_recovers_the_compliances_with_lm() {
                 err * torque
             );
             // Absolute: w2 carries ~0.03 N m, so its relative error is far larger
-            // than s1's at the same deflection error.
-            // With the tracker frame and the base group the passes do not converge
-            // within their budget and the parameters the folded analysis frees are
-            // held: the compliances stay off by up to 3e-2 relative (README, shaky).
-            // (Not reached with the default frame and `base`: printed only, see above.)
-            if !default_frame {
-                assert!(err < 1e-9, "{name}: {err} rad/(N m)");
-            }
+            // than s1's at the same deflection error. With the tracker frame and `base`
+            // the gravity direction in the arm is seen only through the deflections, and
+            // `left_e0`'s offset/tilt pair is determined only to ~0.8 rad per µm of
+            // noise: the check holds it (undetermined), which leaves 2.3e-9 rad/(N m)
+            // on s0 (0.79 N m) and 3e-8 on w2 (0.03 N m).
+            let tol = match (default_frame, torque < 0.1) {
+                (false, _) => 1e-9,
+                (true, false) => 5e-9,
+                (true, true) => 1e-7,
+            };
+            assert!(err < tol, "{name}: {err} rad/(N m)");
         }
         // Every joint carries gravity torque somewhere in the twin's poses (s0 is
         // tilted in truth, and the folded analysis sees it).
@@ -178,7 +181,8 @@ fn noise_free_compliant_twin_recovers_the_compliances_with_lm() {
             "frame {default_frame}: worst validation error {ev:.3e} m, held {:?}",
             lm.held
         );
-        let tol_m = if default_frame { 1e-3 } else { 1e-9 };
+        // 1.2e-9 m measured with the frame (what the held offset leaves), 2.5e-13 without.
+        let tol_m = if default_frame { 2e-9 } else { 1e-9 };
         assert!(ev < tol_m, "{ev}");
     }
 }

@@ -116,7 +116,7 @@ use crate::estimate::ekf::{self, EkfOptions};
 use crate::estimate::lm::{self, LmOptions, Termination};
 use crate::estimate::KfSettings;
 use crate::model::{Chain, Params};
-use crate::params::{fix_order, Selection, Unit};
+use crate::params::{fix_order, Registry, Selection, Unit};
 use crate::problem::{
     AxisPrior, AxisPriors, Measurements, ParamPriors, PointMeasurements, PoseSteps, Problem,
 };
@@ -229,6 +229,19 @@ pub(super) struct SolutionCheck {
     pub(super) poorly_determined: Vec<(String, f64)>,
     pub(super) weak: Vec<WeakParam>,
     pub(super) fixed: Vec<usize>,
+}
+
+impl SolutionCheck {
+    /// What it fixed as not determined by the data (exact dependencies at the solution,
+    /// standard errors above the bounds at the stated σ), not as weak: these do not
+    /// depend on the residuals' scale.
+    pub(super) fn undetermined(&self, registry: &Registry) -> Vec<usize> {
+        self.fixed
+            .iter()
+            .copied()
+            .filter(|&i| !self.weak.iter().any(|w| w.name == registry.params[i].name))
+            .collect()
+    }
 }
 
 /// The parameters the first solution `params` shows the data do not determine: exact
@@ -372,28 +385,52 @@ pub(super) fn leg(role: &str, rep: &lm::LmReport) -> LmLeg {
     }
 }
 
-fn run_lm(
+/// A fit by [`fit_checked`].
+pub(super) struct CheckedFit {
+    pub(super) params: Params,
+    pub(super) kept: Vec<usize>,
+    pub(super) rep: lm::LmReport,
+    pub(super) check: SolutionCheck,
+    /// How the capped fit stopped, and its cost, when the check fixed something.
+    pub(super) first: Option<(Termination, f64)>,
+}
+
+/// The roles of a checked fit's legs: the capped fit, its continuation, the refit.
+pub(super) type Roles = [&'static str; 3];
+
+const FIRST_ROLES: Roles = ["first", "continued", "refit"];
+
+/// One LM fit of `kept` from `start` with its solution check, the rules of every
+/// linearisation point: LM for at most [`FIRST_FIT_ITERATIONS`] (it only has to get
+/// near the solution for the check: where the data do not determine a parameter LM can
+/// wander in a flat valley for its whole budget), then [`check_solution`] there (the
+/// weak rule at that fit's a-posteriori σ, unless `sigma_fixed`); if it fixes nothing,
+/// the rest of the budget continues an unconverged fit, else LM fits again from
+/// `start` without what it fixed. `None` when the check fixes every parameter. Appends
+/// one leg per LM run to `legs`, named by `roles`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn fit_checked(
     data: &Data<'_>,
-    selection: &Selection,
-    nl: &NonlinearOptions,
+    out: &Calibration,
+    start: &Params,
+    kept: &[usize],
     sigma_fixed: bool,
-    out: &mut Calibration,
-) -> Result<Option<Selection>, CalibError> {
-    let mut kept = selection.kept.clone();
-    // The first fit only has to get near the solution for the check: where the data do
-    // not determine a parameter LM can wander in a flat valley for its whole budget.
+    nl: &NonlinearOptions,
+    roles: &Roles,
+    legs: &mut Vec<LmLeg>,
+) -> Result<Option<CheckedFit>, CalibError> {
+    let mut kept = kept.to_vec();
     let first_cap = nl.max_iterations.min(FIRST_FIT_ITERATIONS);
-    let (mut params, mut rep) = lm_fit(data, &out.nominal, &kept, nl, first_cap)?;
-    let mut legs = vec![leg("first", &rep)];
-    let mut refit = None;
-    // The a-posteriori σ of the first fit, for the weak rule (1: σ trusted or unknown;
-    // at most WEAK_MAX_SCALE times the stated σ, see crate::calibrate::model).
+    let (mut params, mut rep) = lm_fit(data, start, &kept, nl, first_cap)?;
+    legs.push(leg(roles[0], &rep));
+    // The a-posteriori σ of the fit, for the weak rule (1: σ trusted or unknown; at most
+    // WEAK_MAX_SCALE times the stated σ, see crate::calibrate::model).
     let dof = rep.rows.saturating_sub(rep.rank);
-    let first_scale = (2.0 * rep.cost / dof as f64).sqrt();
-    let sigma_scale = if sigma_fixed || dof == 0 || !first_scale.is_finite() {
+    let scale = (2.0 * rep.cost / dof as f64).sqrt();
+    let sigma_scale = if sigma_fixed || dof == 0 || !scale.is_finite() {
         1.0
     } else {
-        first_scale.min(WEAK_MAX_SCALE)
+        scale.min(WEAK_MAX_SCALE)
     };
     let check = check_solution(
         data,
@@ -404,52 +441,98 @@ fn run_lm(
         sigma_scale,
         nl,
     )?;
-    out.weak = check.weak.clone();
-    if check.fixed.is_empty() && rep.termination == Termination::MaxIterations {
+    let mut first = None;
+    if check.fixed.is_empty() {
         let rest = nl.max_iterations - first_cap;
-        if rest > 0 {
+        if rep.termination == Termination::MaxIterations && rest > 0 {
             (params, rep) = lm_fit(data, &params, &kept, nl, rest)?;
-            legs.push(leg("continued", &rep));
+            legs.push(leg(roles[1], &rep));
         }
-    }
-    if !check.fixed.is_empty() {
+    } else {
         kept.retain(|i| !check.fixed.contains(i));
         if kept.is_empty() {
-            return Err(CalibError::Invalid(format!(
-                "{}: the poses determine none of the selected parameters",
-                data.poses().file
-            )));
+            return Ok(None);
         }
-        let first = (rep.termination, rep.cost);
-        (params, rep) = lm_fit(data, &out.nominal, &kept, nl, nl.max_iterations)?;
-        legs.push(leg("refit", &rep));
-        refit = Some(Refit {
-            first_termination: first.0,
-            first_cost: first.1,
-            at_solution: check.at_solution,
-            poorly_determined: check.poorly_determined,
-            weak: check
-                .weak
-                .iter()
-                .map(|w| (w.name.clone(), w.std_error))
-                .collect(),
-            fixed: check.fixed,
-        });
+        first = Some((rep.termination, rep.cost));
+        (params, rep) = lm_fit(data, start, &kept, nl, nl.max_iterations)?;
+        legs.push(leg(roles[2], &rep));
     }
+    Ok(Some(CheckedFit {
+        params,
+        kept,
+        rep,
+        check,
+        first,
+    }))
+}
+
+fn run_lm(
+    data: &Data<'_>,
+    selection: &Selection,
+    nl: &NonlinearOptions,
+    sigma_fixed: bool,
+    out: &mut Calibration,
+) -> Result<Option<Selection>, CalibError> {
+    let start = out.nominal.clone();
+    let mut legs = Vec::new();
+    let Some(f) = fit_checked(
+        data,
+        out,
+        &start,
+        &selection.kept,
+        sigma_fixed,
+        nl,
+        &FIRST_ROLES,
+        &mut legs,
+    )?
+    else {
+        return Err(CalibError::Invalid(format!(
+            "{}: the poses determine none of the selected parameters",
+            data.poses().file
+        )));
+    };
+    out.weak = f.check.weak.clone();
+    let undetermined = f.check.undetermined(&out.registry);
+    let refit = f.first.map(|first| Refit {
+        first_termination: first.0,
+        first_cost: first.1,
+        at_solution: f.check.at_solution,
+        poorly_determined: f.check.poorly_determined,
+        weak: f
+            .check
+            .weak
+            .iter()
+            .map(|w| (w.name.clone(), w.std_error))
+            .collect(),
+        fixed: f.check.fixed,
+    });
+    let (params, kept, rep) = (f.params, f.kept, f.rep);
     let after_fit = refit.as_ref().map(|r| r.fixed.clone()).unwrap_or_default();
     let mut fit = Fit { params, kept, rep };
     let passes = relinearise(
         data,
         out,
         &selection.candidates,
-        &after_fit,
+        &undetermined,
         sigma_fixed,
         &mut fit,
         &mut legs,
         nl,
     )?;
     let Fit { params, kept, rep } = fit;
-    out.weak.extend(passes.weak.iter().cloned());
+    if let Some(weak) = &passes.weak {
+        out.weak = weak.clone();
+    }
+    let name = |i: &usize| out.registry.params[*i].name.clone();
+    let pass_fixed: Option<Vec<String>> =
+        passes.fixed.as_ref().map(|f| f.iter().map(name).collect());
+    let held: Vec<String> = passes
+        .fixed
+        .iter()
+        .flatten()
+        .filter(|i| !after_fit.contains(i))
+        .map(name)
+        .collect();
     let poses = data.poses();
     let n_poses = poses.len();
     let kin = data.chain.kinematics(params.as_slice());
@@ -497,11 +580,8 @@ fn run_lm(
         refit,
         passes: passes.passes,
         pass_changes: passes.changes,
-        held: passes
-            .held
-            .iter()
-            .map(|&i| out.registry.params[i].name.clone())
-            .collect(),
+        held,
+        pass_fixed,
     });
     out.params = params;
     out.estimated = kept;

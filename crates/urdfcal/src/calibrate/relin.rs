@@ -42,7 +42,7 @@
 use super::compliance::{analysis_point, explain_fixed};
 use super::error::CalibError;
 use super::identify::{ident_options, select_on_data};
-use super::nonlinear::{check_solution, leg, lm_fit, Data, WEAK_MAX_SCALE};
+use super::nonlinear::{fit_checked, CheckedFit, Data, Roles};
 use super::options::NonlinearOptions;
 use super::result::{Calibration, LmLeg, WeakParam};
 use crate::estimate::lm::LmReport;
@@ -63,14 +63,12 @@ pub const STEP_TOL: f64 = 1e-12;
 pub const COST_TOL: f64 = 1e-12;
 
 /// A pass is kept only when it lowers χ² (`2·cost`, in units of the smaller of the
-/// stated σ and the previous fit's a-posteriori σ) by more than this.
+/// stated σ and the previous fit's a-posteriori σ) by more than this, plus this again
+/// for every parameter it estimates that the previous fit did not.
 pub const SIGNIFICANT_CHI2: f64 = 1.0;
 
-/// Iterations of a trial pass (one that frees a near-unidentifiable parameter).
-pub const TRIAL_ITERATIONS: usize = 30;
-
-/// Residual scale (in units of the stated σ) below which a pass fits the data exactly
-/// enough to keep a newly freed near-unidentifiable parameter.
+/// Residual scale (in units of the stated σ) below which a fit is exact: every pass
+/// after it is kept.
 pub const EXACT_SCALE: f64 = 1e-3;
 
 /// A fixed orientation-error coordinate that a pass moves by at most this (rad) is
@@ -87,17 +85,17 @@ pub(super) struct Fit {
 
 /// What the re-linearisation did.
 pub(super) struct Passes {
-    /// The analysis of the last pass (`None`: no pass ran).
+    /// The analysis of the last accepted pass (`None`: none was accepted).
     pub selection: Option<Selection>,
     /// Linearisation points in all (1: the first fit only).
     pub passes: usize,
     /// Largest change of an estimated parameter in each pass after the first (SI).
     pub changes: Vec<f64>,
-    /// Parameters a pass's analysis freed that it found near-unidentifiable, or that
-    /// the solution check then held fixed (undetermined or weak there).
-    pub held: Vec<usize>,
-    /// The weak ones of `held`.
-    pub weak: Vec<WeakParam>,
+    /// What the solution check fixed at the last accepted pass's solution (undetermined
+    /// or weak there); `None`: no pass was accepted, the first fit's check stands.
+    pub fixed: Option<Vec<usize>>,
+    /// The weak parameters that check found (fixed, or listed with `--keep-weak`).
+    pub weak: Option<Vec<WeakParam>>,
 }
 
 /// `√(2 cost / (rows − rank))`: the residuals' scale in units of the stated σ.
@@ -106,16 +104,18 @@ fn scale_of(rep: &LmReport) -> f64 {
     (2.0 * rep.cost / dof as f64).sqrt()
 }
 
-/// Whether a pass reaching `cost` improves on the fit `previous` by more than the
-/// noise: by more than [`SIGNIFICANT_CHI2`] units of χ² in the smaller of the stated σ
-/// and the previous fit's a-posteriori σ (`s² = 2 cost / (rows − rank)`):
-/// `previous.cost − cost > SIGNIFICANT_CHI2 · min(1, s²) / 2` (see the module docs).
-/// When the previous fit is exact (`s ≤` [`EXACT_SCALE`]: noise-free data) there is no
-/// noise to be within, and every pass is kept.
-fn significant(previous: &LmReport, cost: f64) -> bool {
-    let dof = previous.rows.saturating_sub(previous.rank).max(1);
-    let s2 = 2.0 * previous.cost / dof as f64;
-    s2 <= EXACT_SCALE * EXACT_SCALE || previous.cost - cost > SIGNIFICANT_CHI2 * s2.min(1.0) / 2.0
+/// Whether a pass reaching `cost` with `added` parameters the fit `previous` did not
+/// estimate improves on it by more than the noise: by more than
+/// `SIGNIFICANT_CHI2 · (1 + added)` units of χ² in the smaller of the stated σ and the
+/// previous fit's a-posteriori σ (`s² = 2 cost / (rows − rank)`): a parameter fitted to
+/// pure noise lowers χ² by one unit on average. When the previous fit is exact
+/// (`s ≤` [`EXACT_SCALE`]: noise-free data) there is no noise to be within, and every
+/// pass is kept.
+fn significant(previous: &LmReport, cost: f64, added: usize) -> bool {
+    let s = scale_of(previous);
+    let s2 = s * s;
+    s <= EXACT_SCALE
+        || previous.cost - cost > SIGNIFICANT_CHI2 * (1 + added) as f64 * s2.min(1.0) / 2.0
 }
 
 /// Whether folding `params` into the nominal frames would change a fit of `kept`: some
@@ -156,18 +156,19 @@ fn user_covariance(
     &g * cov * g.transpose()
 }
 
-/// Re-linearises `fit` (see the module docs) over `candidates`, holding `after_fit` (the
-/// solution check's fixes) fixed; appends one `relinearised` leg per pass to `legs`.
-/// A parameter a pass's analysis frees that the first fit did not estimate goes
-/// through the solution check at that pass's solution, when that pass converged (the weak rule's a-posteriori σ
-/// that pass's, unless `sigma_fixed`); if the check fixes it, the pass is repeated
-/// without it.
-#[allow(clippy::too_many_arguments)]
+/// The legs of a pass: all `relinearised`.
+const PASS_ROLES: Roles = ["relinearised"; 3];
+
+/// Re-linearises `fit` (see the module docs) over `candidates`; appends one
+/// `relinearised` leg per LM run to `legs`. Every pass follows the first fit's rules
+/// at its folded point: the analysis chooses what is estimated, LM fits, the solution
+/// check (its weak rule at that pass's a-posteriori σ, unless `sigma_fixed`) fixes
+/// what the data do not determine there, and LM fits again without it.
 pub(super) fn relinearise(
     data: &Data<'_>,
     cal: &Calibration,
     candidates: &[usize],
-    after_fit: &[usize],
+    undetermined: &[usize],
     sigma_fixed: bool,
     fit: &mut Fit,
     legs: &mut Vec<LmLeg>,
@@ -179,18 +180,17 @@ pub(super) fn relinearise(
         selection: None,
         passes: 1,
         changes: Vec::new(),
-        held: Vec::new(),
-        weak: Vec::new(),
+        fixed: None,
+        weak: None,
     };
-    let first_kept = fit.kept.clone();
-    let mut after_fit = after_fit.to_vec();
     let on_rotation =
         data.params.priors().iter().any(|p| {
             (0..layout.n_joints).any(|j| (layout.dphi(j)..layout.dphi(j) + 3).contains(&p.0))
         });
     let first_converged = fit.rep.termination.converged();
-    // What the last accepted fit was reported with: an insignificant pass restores it.
-    let mut accepted_held = (out.held.clone(), out.weak.clone());
+    // What a check found the data do not determine stays fixed in later passes: the
+    // folded point is the same solution, its standard errors at the stated σ the same.
+    let mut held: Vec<usize> = undetermined.to_vec();
     while out.passes < MAX_PASSES
         && first_converged
         && !on_rotation
@@ -203,14 +203,10 @@ pub(super) fn relinearise(
             priors: AxisPriors::new(&chain, data.priors.priors()),
             params: data.params.clone(),
         };
-        // The analysis at the folded point. A parameter it newly frees (the first fit
-        // did not estimate it) but finds near-unidentifiable (a tool point just off
-        // w2's axis in noise) is kept only if this pass then fits the data to
-        // [`EXACT_SCALE`] of σ; else it is held and the pass repeated without it.
         let cands: Vec<usize> = candidates
             .iter()
             .copied()
-            .filter(|i| !out.held.contains(i))
+            .filter(|i| !held.contains(i))
             .collect();
         let sel = select_on_data(
             &chain,
@@ -222,98 +218,52 @@ pub(super) fn relinearise(
             &rdata.params,
             &ident_options(nl),
         )?;
-        let near: Vec<usize> = sel
-            .report
-            .near_unidentifiable
-            .iter()
-            .filter_map(|n| registry.index_of(&n.name))
-            .filter(|i| !first_kept.contains(i) && !after_fit.contains(i) && sel.kept.contains(i))
-            .collect();
         let sel = explain_fixed(&chain, sel);
-        let mut kept: Vec<usize> = sel
-            .kept
-            .iter()
-            .copied()
-            .filter(|i| !after_fit.contains(i))
-            .collect();
-        if kept.is_empty() {
+        if sel.kept.is_empty() {
             break;
         }
-        // With such a parameter the pass is a trial of at most TRIAL_ITERATIONS.
-        let budget = if near.is_empty() {
-            nl.max_iterations
-        } else {
-            nl.max_iterations.min(TRIAL_ITERATIONS)
+        if sel.kept.is_empty() {
+            break;
+        }
+        let Some(pass) = fit_checked(
+            &rdata,
+            cal,
+            &start,
+            &sel.kept,
+            sigma_fixed,
+            nl,
+            &PASS_ROLES,
+            legs,
+        )?
+        else {
+            break;
         };
-        let (mut p, mut rep) = lm_fit(&rdata, &start, &kept, nl, budget)?;
-        legs.push(leg("relinearised", &rep));
-        if !near.is_empty() {
-            let scale = scale_of(&rep);
-            if scale.is_nan() || scale > EXACT_SCALE {
-                out.held.extend(&near);
-                after_fit.extend(&near);
-                out.passes += 1;
-                out.changes.push(0.0);
-                continue;
-            }
-        }
-        if rep.termination.converged() && kept.iter().any(|i| !first_kept.contains(i)) {
-            let dof = rep.rows.saturating_sub(rep.rank);
-            let scale = (2.0 * rep.cost / dof as f64).sqrt();
-            let sigma_scale = if sigma_fixed || dof == 0 || !scale.is_finite() {
-                1.0
-            } else {
-                scale.min(WEAK_MAX_SCALE)
-            };
-            let check =
-                check_solution(&rdata, cal, &p, &kept, rep.rank_deficient, sigma_scale, nl)?;
-            let held: Vec<usize> = check
-                .fixed
-                .iter()
-                .copied()
-                .filter(|i| !first_kept.contains(i))
-                .collect();
-            if !held.is_empty() {
-                kept.retain(|i| !held.contains(i));
-                out.weak.extend(
-                    check
-                        .weak
-                        .into_iter()
-                        .filter(|w| held.iter().any(|&i| registry.params[i].name == w.name)),
-                );
-                after_fit.extend(&held);
-                out.held.extend(&held);
-                if kept.is_empty() {
-                    break;
-                }
-                (p, rep) = lm_fit(&rdata, &start, &kept, nl, nl.max_iterations)?;
-                legs.push(leg("relinearised", &rep));
-            }
-        }
+        let CheckedFit {
+            params: p,
+            kept,
+            mut rep,
+            check,
+            ..
+        } = pass;
         // A pass that does not converge (a near-symmetry the folded analysis left free)
         // is discarded: the last converged fit stands.
         if !rep.termination.converged() {
             break;
         }
         out.passes += 1;
-        let previous_cost = fit.rep.cost;
-        if !significant(&fit.rep, rep.cost) {
-            // The pass's gain is within the noise: the previous fit (and its analysis)
-            // stands, the parameters this pass held are not reported.
-            out.changes.push(
-                kept.iter()
-                    .map(|&i| (p[i] - start[i]).abs())
-                    .fold(0.0, f64::max),
-            );
-            (out.held, out.weak) = accepted_held;
-            break;
-        }
         let change = kept
             .iter()
             .map(|&i| (p[i] - start[i]).abs())
             .fold(0.0, f64::max);
-        let scale = kept.iter().map(|&i| p[i].abs()).fold(1.0, f64::max);
         out.changes.push(change);
+        let added = kept.iter().filter(|i| !fit.kept.contains(i)).count();
+        if !significant(&fit.rep, rep.cost, added) {
+            // The pass's gain is within the noise: the previous fit, its analysis and
+            // its check stand.
+            break;
+        }
+        let previous_cost = fit.rep.cost;
+        let scale = kept.iter().map(|&i| p[i].abs()).fold(1.0, f64::max);
         let mut user = to_user(data.chain, &chain, &p);
         // A fixed rotation coordinate the fold moved by no more than rounding (the rpy
         // round trip, the logarithm) keeps its previous value exactly.
@@ -333,7 +283,19 @@ pub(super) fn relinearise(
             rep,
         };
         out.selection = Some(sel);
-        accepted_held = (out.held.clone(), out.weak.clone());
+        held.extend(check.undetermined(registry));
+        out.fixed = Some(
+            held.iter()
+                .chain(&check.fixed)
+                .copied()
+                .fold(Vec::new(), |mut v, i| {
+                    if !v.contains(&i) {
+                        v.push(i);
+                    }
+                    v
+                }),
+        );
+        out.weak = Some(check.weak);
         if change <= STEP_TOL * scale || previous_cost - fit.rep.cost <= COST_TOL * previous_cost {
             break;
         }

@@ -377,15 +377,15 @@ impl CalibrationReport {
                 .iter()
                 .map(|n| n.name.clone())
                 .collect(),
-            fixed_after_fit: cal
-                .lm
-                .as_ref()
-                .and_then(|l| l.refit.as_ref())
-                .map(|r| r.fixed.iter().map(|&i| name(i)).collect::<Vec<_>>())
-                .unwrap_or_default()
-                .into_iter()
-                .chain(cal.lm.iter().flat_map(|l| l.held.iter().cloned()))
-                .collect(),
+            fixed_after_fit: match cal.lm.as_ref().and_then(|l| l.pass_fixed.clone()) {
+                Some(fixed) => fixed,
+                None => cal
+                    .lm
+                    .as_ref()
+                    .and_then(|l| l.refit.as_ref())
+                    .map(|r| r.fixed.iter().map(|&i| name(i)).collect::<Vec<_>>())
+                    .unwrap_or_default(),
+            },
             weak: cal.weak.clone(),
             unseen: sel.unseen.as_ref().map(|u| u.message()),
         });

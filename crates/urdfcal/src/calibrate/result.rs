@@ -197,11 +197,16 @@ pub struct LmSummary {
     /// loop.
     #[serde(default)]
     pub pass_changes: Vec<f64>,
-    /// Parameters a re-linearisation pass's analysis freed that the solution check at
-    /// that pass's solution then held fixed (not determined, or weak); they are also in
-    /// the report's `identifiability.fixed_after_fit`.
+    /// Parameters the solution check at the last accepted re-linearisation pass's
+    /// solution fixed (not determined, or weak there) that the first fit's check did
+    /// not; they are also in the report's `identifiability.fixed_after_fit`.
     #[serde(default)]
     pub held: Vec<String>,
+    /// Everything the solution check at the last accepted re-linearisation pass fixed
+    /// (`None`: no pass was accepted, the first fit's `refit.fixed` stands). The
+    /// report's `identifiability.fixed_after_fit`.
+    #[serde(default)]
+    pub pass_fixed: Option<Vec<String>>,
 }
 
 fn one() -> usize {
