@@ -62,24 +62,23 @@ pub(super) fn model_in_use<'a>(
     }
 }
 
-/// Compliance at which the identifiability analysis puts every candidate compliance
-/// that is 0 at the start (rad/(N·m)). At `c = 0` the model is degenerate: the payload
-/// acts only through the compliances (its column is zero), and the gravity direction
-/// in the arm's frames (the first joint's tilt against the tracker frame's rotation,
-/// `base`) is seen only through the deflections, so the analysis there would fix what
-/// the compliant model determines. (The name is kept from when only the payload needed
-/// it.)
+/// Compliance at which the payload mass is analysed when the start has none
+/// (rad/(N·m)): the payload acts only through the compliances, so at `c = 0` its column
+/// is zero.
 pub const PAYLOAD_ANALYSIS_COMPLIANCE: f64 = 1e-3;
 
-/// The point of the identifiability analysis: `nominal`, except that candidate
-/// compliances that are 0 there are set to [`PAYLOAD_ANALYSIS_COMPLIANCE`].
+/// The point of the identifiability analysis: `nominal`, except that with the payload
+/// mass a candidate, candidate compliances that are 0 there are set to
+/// [`PAYLOAD_ANALYSIS_COMPLIANCE`].
 pub(super) fn analysis_point(chain: &Chain, nominal: &Params, candidates: &[usize]) -> Params {
     let layout = chain.layout();
     let mut p = nominal.clone();
-    for j in 0..chain.dof() {
-        let s = layout.compliance(j);
-        if candidates.contains(&s) && p[s] == 0.0 {
-            p[s] = PAYLOAD_ANALYSIS_COMPLIANCE;
+    if candidates.contains(&layout.payload_mass()) {
+        for j in 0..chain.dof() {
+            let s = layout.compliance(j);
+            if candidates.contains(&s) && p[s] == 0.0 {
+                p[s] = PAYLOAD_ANALYSIS_COMPLIANCE;
+            }
         }
     }
     p

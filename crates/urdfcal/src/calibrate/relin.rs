@@ -5,32 +5,43 @@
 //! and that joint's offset, say, against the next joint's tilt. For rotations these
 //! symmetries hold only to first order: with the true frames tilted by tens of mrad the
 //! fixed coordinates are no longer a slice of the symmetry, and the one fit stops short
-//! of noise-free data (0.034 mm on the paper's twin).
+//! of noise-free data (0.034 mm on the paper's twin). At nominal's special geometry
+//! (parallel and intersecting axes) some directions are also exactly unidentifiable that
+//! are only weakly so at the tilted truth.
 //!
 //! **What.** After a converged fit the estimate is folded into the nominal frames
 //! ([`crate::model::rebase`]: each joint's nominal rotation becomes `R(rpy)·Exp(dphi)`,
 //! its orientation error 0; translations, offsets, base, tool and compliances are
-//! additive and keep their values), the identifiability analysis is repeated there over
-//! the same candidates (with the parameters the solution check fixed held fixed; one it
-//! newly frees but finds near-unidentifiable is held, and the pass repeated, unless the
-//! pass fits the data to [`EXACT_SCALE`] of σ), and
-//! LM is run again from the folded point with the full iteration budget. A pass ends the
-//! loop when it changed no estimated parameter by more than [`STEP_TOL`] (m, rad; times
-//! the largest parameter when that exceeds 1), or lowered the cost by no more than
-//! [`COST_TOL`] relative, or after [`MAX_PASSES`] linearisations in all. The estimate,
-//! its covariance (transformed by `∂dphi/∂dphi' = Jr(dphi)⁻¹·Jr(dphi')` per joint) and
-//! the analysis reported are the last pass's, in the user's coordinates (orientation
-//! errors relative to the user's nominal rpy): a rotation coordinate the analysis fixed
-//! then changes by the second-order amount the symmetry needs.
+//! additive and keep their values), and the fit is done again there **by the first
+//! fit's rules**: the identifiability analysis at the folded point chooses what is
+//! estimated (over the same candidates, less what a solution check found undetermined),
+//! LM runs for at most the first fit's capped iterations, the solution check at that
+//! solution fixes what the data do not determine (standard error above the bounds at
+//! the stated σ) or, unless `--keep-weak`, determine only weakly (at that pass's own
+//! a-posteriori σ), and LM fits again from the folded point without it. What a check
+//! finds undetermined stays fixed in later passes (it does not depend on the residuals);
+//! what it finds weak is judged again at each pass's σ, so on noise-free data the
+//! inflated σ of the first, inexact fit does not keep a parameter fixed.
 //!
-//! A converged pass that does not lower the cost by more than the noise
-//! ([`SIGNIFICANT_CHI2`] units of χ² in the smaller of the stated and the previous
-//! fit's a-posteriori σ; unless the previous fit is exact, to [`EXACT_SCALE`] of σ) is
-//! discarded too and ends the loop: the previous fit, its
-//! analysis and its held list stand. On noisy data the first-order-symmetry error is
-//! far below the noise, so the first fit is reported as without re-linearisation.
+//! A pass ends the loop when it changed no estimated parameter by more than
+//! [`STEP_TOL`] (m, rad; times the largest parameter when that exceeds 1), or lowered
+//! the cost by no more than [`COST_TOL`] relative, or after [`MAX_PASSES`]
+//! linearisations in all. The estimate, its covariance (transformed by
+//! `∂dphi/∂dphi' = Jr(dphi)⁻¹·Jr(dphi')` per joint), the analysis and the check reported
+//! are the last accepted pass's, in the user's coordinates (orientation errors relative
+//! to the user's nominal rpy): a rotation coordinate the analysis fixed then changes by
+//! the second-order amount the symmetry needs.
 //!
-//! A pass whose LM does not converge is discarded (its leg stays in the summary) and
+//! A converged pass that does not lower χ² by more than the noise is discarded and ends
+//! the loop: by more than [`SIGNIFICANT_CHI2`] units (in the smaller of the stated and
+//! the previous fit's a-posteriori σ) plus one unit per parameter it estimates that the
+//! previous fit did not (a parameter fitted to pure noise lowers χ² by one on average);
+//! every pass counts when the previous fit is exact (to [`EXACT_SCALE`] of σ). The
+//! previous fit, its analysis and its check then stand: on noisy data the
+//! first-order-symmetry error is far below the noise, so the first fit is reported as
+//! without re-linearisation.
+//!
+//! A pass whose LM does not converge is discarded (its legs stay in the summary) and
 //! ends the loop: the result is the last converged fit.
 //!
 //! **When not.** No pass runs when the first fit did not converge, when no joint with a
