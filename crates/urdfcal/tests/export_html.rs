@@ -220,6 +220,18 @@ fn comparison_and_study_pages_are_self_contained() {
         },
         &methods,
     );
+    // A prior calibration's row: mean 1.25, max 3.5, std 0.75, vs truth 0.5 mm.
+    let stats = |mean_m: f64, max_m: f64, std_m: f64| urdfcal::report::ErrorStats {
+        n: 3,
+        mean_m,
+        max_m,
+        std_m,
+        rms_m: mean_m,
+    };
+    let prior = urdfcal::report::ErrorSummary {
+        vs_measured: stats(1.25e-3, 3.5e-3, 0.75e-3),
+        vs_truth: Some(stats(0.5e-3, 1e-3, 0.1e-3)),
+    };
     let page = ComparisonPage {
         title: "compare <all>",
         subtitle: "",
@@ -230,6 +242,7 @@ fn comparison_and_study_pages_are_self_contained() {
             validate_file: "v.csv",
             n_validate: s.validate.len(),
             noise_floor_m: 1.6e-3,
+            prior: Some(("prior calibration (r.json)", prior)),
         },
         chain: &s.robot.chain,
         nominal: &s.robot.nominal_params,
@@ -247,6 +260,14 @@ fn comparison_and_study_pages_are_self_contained() {
     }
     assert!(html
         .contains("<td class=\"n\">10.000</td><td class=\"n\">20.000</td><td class=\"n\">-</td>"));
+    assert!(html.contains(
+        "<td>prior calibration (r.json)</td><td class=\"n\">1.250</td><td class=\"n\">3.500</td><td class=\"n\">0.750</td><td class=\"n\">0.500</td>"
+    ));
+    let md = urdfcal::export::comparison_markdown(&c, &page.summary);
+    assert!(
+        md.contains("| prior calibration (r.json) | 1.250 | 3.500 | 0.750 | 0.500 |"),
+        "{md}"
+    );
     let trials = run_trials(
         |_| sim::paper_robot(&Urdf::baxter(), false),
         &opts(25),

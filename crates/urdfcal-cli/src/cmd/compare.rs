@@ -216,6 +216,8 @@ pub fn run(a: Args) -> CliResult {
             validate_file: validate.file(),
             n_validate: validate.len(),
             noise_floor_m: floor,
+            // The prior calibration's row, as in the terminal table and the JSON.
+            prior: prior.as_ref().map(|(name, e)| (name.as_str(), *e)),
         };
         let md = a
             .markdown

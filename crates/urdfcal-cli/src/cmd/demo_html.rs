@@ -48,6 +48,7 @@ pub fn write(
         validate_file: "validate.csv",
         n_validate: v.len(),
         noise_floor_m: floor,
+        prior: None,
     };
     let mut texts: Vec<(&Path, String)> = Vec::new();
     if let Some(p) = markdown {

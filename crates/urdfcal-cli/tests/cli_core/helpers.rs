@@ -151,3 +151,67 @@ pub fn on_simulated(command: &str, d: &Path) -> assert_cmd::Command {
 pub fn calibrate_simulated(d: &Path) -> assert_cmd::Command {
     on_simulated("calibrate", d)
 }
+
+/// The cells after the first of the HTML table row whose first cell is `label`
+/// (`<tr><td>label</td><td class="n">1.234</td>…</tr>`, one row a line as the pages
+/// write them); panics when there is no such row.
+pub fn html_row(html: &str, label: &str) -> Vec<String> {
+    let first = format!("<td>{label}</td>");
+    let line = html
+        .lines()
+        .find(|l| l.starts_with("<tr") && l.contains(&first))
+        .unwrap_or_else(|| panic!("no HTML row {label}"));
+    let rest = &line[line.find(&first).expect("found") + first.len()..];
+    rest.split("</td>")
+        .filter_map(|c| c.find('>').map(|k| c[k + 1..].to_string()))
+        .collect()
+}
+
+/// The cells after the first of the Markdown table row `| label | a | b |`; panics when
+/// there is no such row.
+pub fn markdown_row(md: &str, label: &str) -> Vec<String> {
+    let first = format!("| {label} |");
+    let line = md
+        .lines()
+        .find(|l| l.starts_with(&first))
+        .unwrap_or_else(|| panic!("no Markdown row {label}: {md}"));
+    line[first.len()..]
+        .trim_end_matches('|')
+        .split(" | ")
+        .map(|c| c.trim().to_string())
+        .collect()
+}
+
+/// Checks that a page's row (mean, max, std, mean vs truth in mm with 3 decimals; `-`
+/// where there is no truth) shows the figures of a JSON row's `vs_measured` and
+/// `vs_truth` (m); returns the cells as numbers (NaN for `-`).
+pub fn assert_cells_are_the_json(cells: &[String], row: &Value, what: &str) -> Vec<f64> {
+    assert!(cells.len() >= 4, "{what}: {cells:?}");
+    let m = &row["vs_measured"];
+    let want = [
+        m["mean_m"].as_f64(),
+        m["max_m"].as_f64(),
+        m["std_m"].as_f64(),
+        row["vs_truth"]["mean_m"].as_f64(),
+    ];
+    let mut got = Vec::new();
+    for (k, (cell, w)) in cells.iter().zip(want).enumerate() {
+        match w {
+            Some(w) => {
+                let x: f64 = cell
+                    .parse()
+                    .unwrap_or_else(|e| panic!("{what}: cell {k} '{cell}': {e}"));
+                assert!(
+                    (x - w * 1e3).abs() <= 5.0001e-4,
+                    "{what}: cell {k} {x} mm, JSON {w} m"
+                );
+                got.push(x);
+            }
+            None => {
+                assert_eq!(cell, "-", "{what}: cell {k} without a JSON figure");
+                got.push(f64::NAN);
+            }
+        }
+    }
+    got
+}

@@ -119,3 +119,55 @@ fn with_several_targets_the_residuals_are_drawn_per_target() {
     }
     assert!(!html.contains("all poses"));
 }
+
+#[test]
+fn compare_pages_show_the_prior_calibrations_row_with_the_json_figures() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    simulate_into(d);
+    calibrate_simulated(d)
+        .arg("--out")
+        .arg(d.join("o.urdf"))
+        .arg("--report")
+        .arg(d.join("r.json"))
+        .assert()
+        .success();
+    let c = on_simulated("compare", d)
+        .arg("--report")
+        .arg(d.join("r.json"))
+        .arg("--json")
+        .arg("--html")
+        .arg(d.join("c.html"))
+        .arg("--markdown")
+        .arg(d.join("c.md"))
+        .assert()
+        .success();
+    let j = json_of(&c);
+    let p = &j["prior_calibration"];
+    let label = "prior calibration (r.json)";
+    assert_eq!(p["name"], label);
+    let html = text(&d.join("c.html"));
+    self_contained(&html);
+    let md = text(&d.join("c.md"));
+    let h = assert_cells_are_the_json(&html_row(&html, label), p, "HTML");
+    let m = assert_cells_are_the_json(&markdown_row(&md, label), p, "Markdown");
+    println!("prior calibration row [mm]: HTML {h:?}, Markdown {m:?}");
+    // The calibrated model is well below the nominal model's error on these poses.
+    let nominal = assert_cells_are_the_json(
+        &html_row(&html, "nominal model (before)"),
+        &j["methods"][0],
+        "HTML nominal",
+    );
+    assert!(h[0] < nominal[0] / 2.0, "{h:?} {nominal:?}");
+    // Without --report: no such row on either page.
+    on_simulated("compare", d)
+        .arg("--html")
+        .arg(d.join("n.html"))
+        .arg("--markdown")
+        .arg(d.join("n.md"))
+        .assert()
+        .success();
+    for f in ["n.html", "n.md"] {
+        assert!(!text(&d.join(f)).contains("prior calibration"), "{f}");
+    }
+}

@@ -219,9 +219,21 @@ fn compare_reports_a_prior_calibration_as_validate_does() {
         .map(|n| read(&d.join(n)))
         .collect();
     // With its compliances (applied by default).
-    let c = compare_twin(d, &["--report", "rc.json"]);
+    let pages = [
+        ["--report", "rc.json"],
+        ["--html", "c.html"],
+        ["--markdown", "c.md"],
+    ];
+    let c = compare_twin(d, &pages.concat());
     let p = &c["prior_calibration"];
-    assert_eq!(p["name"], "prior calibration (rc.json) + its compliance");
+    let label = "prior calibration (rc.json) + its compliance";
+    assert_eq!(p["name"], label);
+    // The pages show the row as the terminal does, with the JSON's figures.
+    let html = text(&d.join("c.html"));
+    let md = text(&d.join("c.md"));
+    let h = assert_cells_are_the_json(&html_row(&html, label), p, "HTML");
+    let mk = assert_cells_are_the_json(&markdown_row(&md, label), p, "Markdown");
+    println!("prior row [mm]: HTML {h:?}, Markdown {mk:?}");
     let row = method(&c, "prior calibration (rc.json)");
     let (m, tr) = (
         row["vs_measured"]["mean_m"].as_f64().unwrap(),

@@ -20,7 +20,7 @@
 use crate::calibrate::compare::Comparison;
 use crate::calibrate::report::CalibrationReport;
 use crate::params::Unit;
-use crate::report::{Bound, ErrorStats};
+use crate::report::{Bound, ErrorStats, ErrorSummary};
 use std::fmt::Write as _;
 
 /// What [`comparison_markdown`] needs besides the [`Comparison`].
@@ -36,6 +36,10 @@ pub struct CompareSummaryInput<'a> {
     pub n_validate: usize,
     /// The noise floor of the validation poses (m).
     pub noise_floor_m: f64,
+    /// A prior calibration on the validation poses (`compare --report`, `--compliance`):
+    /// its label and errors, a row after the methods (never the best: it was not fitted
+    /// to these data).
+    pub prior: Option<(&'a str, ErrorSummary)>,
 }
 
 fn mm(x: f64) -> String {
@@ -347,7 +351,8 @@ pub fn comparison_verdict_line(c: &Comparison, input: &CompareSummaryInput<'_>) 
 
 /// The Markdown summary of a comparison: the verdict line (the best method's validation
 /// mean error against the nominal model's, the noise floor and the bounds), the table of
-/// every method (mean / max / std on the validation poses, mm) and the failures.
+/// every method (mean / max / std on the validation poses, mm; then the prior
+/// calibration's row, when there is one) and the failures.
 pub fn comparison_markdown(c: &Comparison, input: &CompareSummaryInput<'_>) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "## urdfcal comparison of {} methods\n", c.methods.len());
@@ -387,6 +392,16 @@ pub fn comparison_markdown(c: &Comparison, input: &CompareSummaryInput<'_>) -> S
                 "-".into(),
             ],
         });
+    }
+    if let Some((name, e)) = &input.prior {
+        rows.push(
+            [
+                vec![name.to_string()],
+                stat(&e.vs_measured),
+                vec![truth(e.vs_truth)],
+            ]
+            .concat(),
+        );
     }
     table(
         &mut s,

@@ -125,6 +125,17 @@ pub fn comparison_html(pg: &ComparisonPage<'_>) -> String {
             ],
         });
     }
+    // A prior calibration (`compare --report`): after the methods, as in the terminal.
+    if let Some((name, e)) = &pg.summary.prior {
+        rows.push(
+            [
+                vec![name.to_string()],
+                stat_cells(&e.vs_measured),
+                vec![truth_cell(e.vs_truth)],
+            ]
+            .concat(),
+        );
+    }
     rows.push(vec![
         "noise floor 2σ√(2/π)".into(),
         milli(pg.summary.noise_floor_m),
