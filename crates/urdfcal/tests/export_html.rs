@@ -302,3 +302,38 @@ fn comparison_and_study_pages_are_self_contained() {
         assert!(html.contains(&esc(&m.name)), "{}", m.name);
     }
 }
+
+#[test]
+fn an_effects_table_page_shows_its_figures_in_mm_and_escapes_its_labels() {
+    use urdfcal::export::html::{effects_table_html, effects_table_markdown, EffectsTable};
+    let rows = vec![
+        ("all <x> | y".to_string(), vec![1.2345e-3, f64::NAN]),
+        ("none".to_string(), vec![0.0, 2e-6]),
+    ];
+    let t = EffectsTable {
+        title: "effects",
+        subtitle: "1 trial",
+        columns: &["lm", "bound"],
+        rows: &rows,
+        note: "σ floored",
+    };
+    let html = effects_table_html(&t);
+    assert_eq!(check_page(&html), 0);
+    assert!(html.contains("<th>effects</th><th class=\"n\">lm</th><th class=\"n\">bound</th>"));
+    assert!(html.contains(
+        "<td>all &lt;x&gt; | y</td><td class=\"n\">1.234</td><td class=\"n\">-</td></tr>"
+    ));
+    assert!(html.contains("<td>none</td><td class=\"n\">0.000</td><td class=\"n\">0.002</td>"));
+    assert!(html.contains("σ floored"));
+    let md = effects_table_markdown(&t);
+    assert!(md.starts_with("## effects\n\n1 trial\n"), "{md}");
+    assert!(
+        md.contains("| effects | lm | bound |\n| --- | ---: | ---: |\n"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| all <x> \\| y | 1.234 | - |\n| none | 0.000 | 0.002 |\n"),
+        "{md}"
+    );
+    assert!(md.trim_end().ends_with("σ floored"), "{md}");
+}

@@ -45,15 +45,10 @@ mod twin;
 /// `--html` and `--markdown` of a study (nothing when neither is given): the pages of
 /// `trials` under `title` and `subtitle`, written as one atomic group.
 fn write_pages(a: &Args, trials: &[Trial], title: &str, subtitle: &str, floor: f64) -> CliResult {
-    let md = a.markdown.as_ref().map(|p| {
-        (
-            p,
-            urdfcal::export::html::study_markdown(trials, &format!("{title}: {subtitle}"), floor),
-        )
-    });
-    let html = a.html.as_ref().map(|p| {
-        (
-            p,
+    write_md_html(
+        a,
+        || urdfcal::export::html::study_markdown(trials, &format!("{title}: {subtitle}"), floor),
+        || {
             urdfcal::export::html::study_html(
                 trials,
                 &urdfcal::export::html::StudyPage {
@@ -61,9 +56,20 @@ fn write_pages(a: &Args, trials: &[Trial], title: &str, subtitle: &str, floor: f
                     subtitle,
                     noise_floor_m: floor,
                 },
-            ),
-        )
-    });
+            )
+        },
+    )
+}
+
+/// Writes the `--markdown` and `--html` pages that were asked for (each text made only
+/// then) as one atomic group.
+fn write_md_html(
+    a: &Args,
+    markdown: impl FnOnce() -> String,
+    html: impl FnOnce() -> String,
+) -> CliResult {
+    let md = a.markdown.as_ref().map(|p| (p, markdown()));
+    let html = a.html.as_ref().map(|p| (p, html()));
     let outputs: Vec<Output> = md
         .iter()
         .chain(&html)

@@ -592,10 +592,16 @@ pub fn study_twin() -> Vec<Case> {
             &["--without does not apply with --effects-table", "hint:"],
         ),
         case(
-            "--effects-table with --html",
-            "study --scenario paper-experiment --trials 1 --effects-table --html t.html",
+            "--effects-table --html in a folder that does not exist: refused before the trials",
+            "study --scenario paper-experiment --trials 1 --effects-table --html nodir/t.html",
             2,
-            &["--html does not apply with --effects-table"],
+            &["nodir/t.html", "cannot write", "does not exist", "hint:"],
+        ),
+        case(
+            "--effects-table --markdown over the --urdf",
+            "study --scenario paper-experiment --trials 1 --effects-table --urdf nominal.urdf --markdown nominal.urdf",
+            2,
+            &["--markdown and --urdf name the same file"],
         ),
         case(
             "the twin's study with --urdf",

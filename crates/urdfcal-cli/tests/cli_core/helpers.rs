@@ -163,7 +163,10 @@ pub fn html_row(html: &str, label: &str) -> Vec<String> {
         .unwrap_or_else(|| panic!("no HTML row {label}"));
     let rest = &line[line.find(&first).expect("found") + first.len()..];
     rest.split("</td>")
-        .filter_map(|c| c.find('>').map(|k| c[k + 1..].to_string()))
+        .filter_map(|c| {
+            let c = &c[c.find("<td")?..];
+            c.find('>').map(|k| c[k + 1..].to_string())
+        })
         .collect()
 }
 

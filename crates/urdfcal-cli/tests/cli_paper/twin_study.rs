@@ -109,10 +109,13 @@ fn the_twins_study_keeps_lm_with_compliance_within_20_percent_of_the_full_bound(
 
 #[test]
 fn the_effects_table_has_every_row_and_matches_the_study_of_one_configuration() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
     let a = urdfcal()
+        .current_dir(d)
         .args(["study", "--scenario", "paper-experiment", "--effects-table"])
         .args(["--trials", "1", "--n-identify", "40", "--n-validate", "20"])
-        .arg("--json")
+        .args(["--json", "--html", "e.html", "--markdown", "e.md"])
         .assert()
         .success();
     let j = json_of(&a);
@@ -123,6 +126,7 @@ fn the_effects_table_has_every_row_and_matches_the_study_of_one_configuration() 
     assert_eq!(labels[1], "all but compliance");
     assert_eq!(labels[6], "compliance alone");
     assert_eq!(labels[11], "none");
+    effects_pages_are_the_json(&text(&d.join("e.html")), &text(&d.join("e.md")), rows);
     let get = |label: &str, col: &str| -> f64 {
         rows.iter().find(|r| r["label"] == label).unwrap()["vs_truth_mean_m"][col]
             .as_f64()
@@ -285,4 +289,55 @@ fn compare_reports_a_prior_calibration_as_validate_does() {
     {
         assert_eq!(&read(&d.join(n)), before, "{n} changed");
     }
+}
+
+/// The `--effects-table` pages: every row of the JSON, each cell its figure (mm, three
+/// decimals; `-` for null), the columns in the terminal's order.
+fn effects_pages_are_the_json(html: &str, md: &str, rows: &[Value]) {
+    const KEYS: [&str; 7] = [
+        "nominal",
+        "axis + kf (paper kf settings, tls planes)",
+        "lsq (positions)",
+        "axis (tls planes, nominal positions)",
+        "lm (geometry only)",
+        "lm (geometry + compliance)",
+        "bound of the full model",
+    ];
+    let heads = "| effects | nominal | axis+kf | lsq | axis | lm geometry | lm + compliance | full-model bound |";
+    assert!(md.lines().any(|l| l == heads), "{md}");
+    assert!(html.contains("<th>effects</th><th class=\"n\">nominal</th>"));
+    let lower = html.to_lowercase();
+    for bad in ["http", "src=", "href=", "<script", "<link", "<img"] {
+        assert!(!lower.contains(bad), "the effects page contains {bad}");
+    }
+    let mut cells = 0;
+    for r in rows {
+        let label = r["label"].as_str().unwrap();
+        for (what, page) in [
+            ("HTML", html_row(html, label)),
+            ("Markdown", markdown_row(md, label)),
+        ] {
+            assert_eq!(page.len(), KEYS.len(), "{what} {label}: {page:?}");
+            for (cell, key) in page.iter().zip(KEYS) {
+                match r["vs_truth_mean_m"][key].as_f64() {
+                    Some(v) => {
+                        let x: f64 = cell
+                            .parse()
+                            .unwrap_or_else(|e| panic!("{what} {label} {key} '{cell}': {e}"));
+                        assert!(
+                            (x - v * 1e3).abs() <= 5.0001e-4,
+                            "{what} {label} {key}: {x} mm, JSON {v} m"
+                        );
+                    }
+                    None => assert_eq!(cell, "-", "{what} {label} {key}"),
+                }
+                cells += 1;
+            }
+        }
+    }
+    assert_eq!(cells, 2 * 12 * KEYS.len());
+    println!(
+        "effects pages: {cells} cells equal the JSON's; all: {:?}",
+        html_row(html, "all")
+    );
 }

@@ -29,8 +29,6 @@ pub fn run(a: &Args, n: usize) -> CliResult {
         for (given, flag) in [
             (a.sim.twin.effects.is_some(), "--effects"),
             (a.sim.twin.without.is_some(), "--without"),
-            (a.html.is_some(), "--html"),
-            (a.markdown.is_some(), "--markdown"),
         ] {
             if given {
                 return Err(CliError::with_hint(
@@ -235,17 +233,33 @@ fn effects_table(
     let cols: Vec<&str> = std::iter::once("nominal")
         .chain(TABLE_COLUMNS.iter().map(|(name, _)| *name))
         .collect();
+    // The figures, once: the terminal table, the JSON and the pages show these.
+    let values: Vec<(String, Vec<f64>)> = rows
+        .iter()
+        .map(|(c, t)| {
+            let v = cols.iter().map(|&name| mean_truth(t, name)).collect();
+            (c.label.clone(), v)
+        })
+        .collect();
+    let title = format!(
+        "what each effect costs: mean validation error against the truth [mm], mean of {n} trials ({seeds}), {} + {} poses",
+        opts.n_identify, opts.n_validate
+    );
+    let note = format!(
+        "without tracker noise the points are exact: σ = 0, floored to {} µm (the bound is the joint-side noise's)",
+        urdfcal::data::SIGMA_FLOOR_M * 1e6
+    );
+    write_effects_pages(a, &heads[1..], &values, &title, &note)?;
     if a.json {
         let out = json!({
             "scenario": a.sim.scenario.as_str(),
             "trials": n,
             "seed": a.sim.seed,
-            "effects_table": rows.iter().map(|(c, t)| json!({
+            "effects_table": rows.iter().zip(&values).map(|((c, _), (_, v))| json!({
                 "label": c.label,
                 "effects": c.effects.iter().map(|e| e.as_str()).collect::<Vec<_>>(),
-                "vs_truth_mean_m": cols.iter().map(|&name| {
+                "vs_truth_mean_m": cols.iter().zip(v).map(|(&name, &v)| {
                     let key = if name.is_empty() { "bound of the full model" } else { name };
-                    let v = mean_truth(t, name);
                     (key.to_string(), if v.is_finite() { json!(v) } else { serde_json::Value::Null })
                 }).collect::<serde_json::Map<_, _>>(),
             })).collect::<Vec<_>>(),
@@ -254,26 +268,39 @@ fn effects_table(
         return Ok(());
     }
     let mut table = Table::new(heads);
-    for (c, t) in &rows {
-        let mut cells = vec![c.label.clone()];
-        for &name in &cols {
-            let v = mean_truth(t, name);
-            cells.push(if v.is_finite() {
+    for (label, v) in &values {
+        let mut cells = vec![label.clone()];
+        cells.extend(v.iter().map(|v| {
+            if v.is_finite() {
                 format!("{:.3}", v * 1e3)
             } else {
                 "-".into()
-            });
-        }
+            }
+        }));
         table.row(cells);
     }
-    println!(
-        "what each effect costs: mean validation error against the truth [mm], mean of {n} trials ({seeds}), {} + {} poses",
-        opts.n_identify, opts.n_validate
-    );
+    println!("{title}");
     print!("{}", table.render());
-    println!(
-        "without tracker noise the points are exact: σ = 0, floored to {} µm (the bound is the joint-side noise's)",
-        urdfcal::data::SIGMA_FLOOR_M * 1e6
-    );
+    println!("{note}");
     Ok(())
+}
+
+/// `--html` and `--markdown` of `--effects-table` (nothing when neither is given): the
+/// table's figures (`values`, m) under the terminal's heading and note, one atomic group.
+fn write_effects_pages(
+    a: &Args,
+    columns: &[&str],
+    values: &[(String, Vec<f64>)],
+    subtitle: &str,
+    note: &str,
+) -> CliResult {
+    use urdfcal::export::html::{effects_table_html, effects_table_markdown, EffectsTable};
+    let t = EffectsTable {
+        title: "urdfcal: what each effect of the digital twin costs",
+        subtitle,
+        columns,
+        rows: values,
+        note,
+    };
+    super::write_md_html(a, || effects_table_markdown(&t), || effects_table_html(&t))
 }

@@ -36,18 +36,21 @@
 //! plane fits, the best method's parameters, and with several trials the study table.
 //! [`study_html`] shows a study: median and 5–95 % band of each method's mean
 //! validation error over the trials, and their box plot ([`study_markdown`]: the same
-//! verdict and table as Markdown, for `study --markdown`).
+//! verdict and table as Markdown, for `study --markdown`). [`effects_table_html`] (and
+//! [`effects_table_markdown`]) shows the twin's table of what each effect costs.
 //!
 //! Everything here returns a `String`; writing files is the caller's job.
 
 mod calibration;
 mod comparison;
+mod effects;
 mod evidence;
 mod page;
 mod study;
 
 pub use calibration::calibration_html;
 pub use comparison::{comparison_html, ComparisonPage};
+pub use effects::{effects_table_html, effects_table_markdown, EffectsTable};
 pub use evidence::{ComplianceRow, Evidence, SetErrors};
 pub use page::esc;
 pub use study::{study_html, study_markdown, study_verdict_line, StudyPage};
