@@ -197,24 +197,31 @@ pub fn assert_cells_are_the_json(cells: &[String], row: &Value, what: &str) -> V
         m["std_m"].as_f64(),
         row["vs_truth"]["mean_m"].as_f64(),
     ];
-    let mut got = Vec::new();
-    for (k, (cell, w)) in cells.iter().zip(want).enumerate() {
-        match w {
-            Some(w) => {
-                let x: f64 = cell
-                    .parse()
-                    .unwrap_or_else(|e| panic!("{what}: cell {k} '{cell}': {e}"));
-                assert!(
-                    (x - w * 1e3).abs() <= 5.0001e-4,
-                    "{what}: cell {k} {x} mm, JSON {w} m"
-                );
-                got.push(x);
-            }
-            None => {
-                assert_eq!(cell, "-", "{what}: cell {k} without a JSON figure");
-                got.push(f64::NAN);
-            }
+    cells
+        .iter()
+        .zip(want)
+        .enumerate()
+        .map(|(k, (cell, w))| cell_is(cell, w, &format!("{what}: cell {k}")))
+        .collect()
+}
+
+/// Checks that a page's cell (mm with 3 decimals, `-` for none) shows `want` (m);
+/// returns the cell's number (NaN for `-`).
+pub fn cell_is(cell: &str, want: Option<f64>, what: &str) -> f64 {
+    match want {
+        Some(w) => {
+            let x: f64 = cell
+                .parse()
+                .unwrap_or_else(|e| panic!("{what}: '{cell}': {e}"));
+            assert!(
+                (x - w * 1e3).abs() <= 5.0001e-4,
+                "{what}: {x} mm, JSON {w} m"
+            );
+            x
+        }
+        None => {
+            assert_eq!(cell, "-", "{what}: without a JSON figure");
+            f64::NAN
         }
     }
-    got
 }

@@ -27,20 +27,33 @@ fn self_contained(html: &str) {
     }
 }
 
+/// `c` with each flag given its file in `d`.
+fn with_files<'c>(
+    c: &'c mut assert_cmd::Command,
+    d: &std::path::Path,
+    files: &[(&str, &str)],
+) -> &'c mut assert_cmd::Command {
+    for (flag, name) in files {
+        c.arg(flag).arg(d.join(name));
+    }
+    c
+}
+
+/// Simulates into `d` and calibrates its poses: `o.urdf`, `r.json` and the further
+/// outputs `files` (flag, file name) in `d`.
+fn simulate_and_calibrate(d: &std::path::Path, files: &[(&str, &str)]) {
+    simulate_into(d);
+    let mut c = calibrate_simulated(d);
+    let out = [("--out", "o.urdf"), ("--report", "r.json")];
+    with_files(&mut c, d, &out);
+    with_files(&mut c, d, files).assert().success();
+}
+
 #[test]
 fn calibrate_and_compare_write_a_self_contained_page_with_the_report_numbers() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
-    simulate_into(d);
-    calibrate_simulated(d)
-        .arg("--out")
-        .arg(d.join("o.urdf"))
-        .arg("--report")
-        .arg(d.join("r.json"))
-        .arg("--html")
-        .arg(d.join("r.html"))
-        .assert()
-        .success();
+    simulate_and_calibrate(d, &[("--html", "r.html")]);
     let html = text(&d.join("r.html"));
     let rep: serde_json::Value = serde_json::from_str(&text(&d.join("r.json"))).unwrap();
     self_contained(&html);
@@ -124,22 +137,15 @@ fn with_several_targets_the_residuals_are_drawn_per_target() {
 fn compare_pages_show_the_prior_calibrations_row_with_the_json_figures() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
-    simulate_into(d);
-    calibrate_simulated(d)
-        .arg("--out")
-        .arg(d.join("o.urdf"))
-        .arg("--report")
-        .arg(d.join("r.json"))
-        .assert()
-        .success();
-    let c = on_simulated("compare", d)
-        .arg("--report")
-        .arg(d.join("r.json"))
+    simulate_and_calibrate(d, &[]);
+    let mut c = on_simulated("compare", d);
+    let files = [
+        ("--report", "r.json"),
+        ("--html", "c.html"),
+        ("--markdown", "c.md"),
+    ];
+    let c = with_files(&mut c, d, &files)
         .arg("--json")
-        .arg("--html")
-        .arg(d.join("c.html"))
-        .arg("--markdown")
-        .arg(d.join("c.md"))
         .assert()
         .success();
     let j = json_of(&c);
@@ -160,11 +166,8 @@ fn compare_pages_show_the_prior_calibrations_row_with_the_json_figures() {
     );
     assert!(h[0] < nominal[0] / 2.0, "{h:?} {nominal:?}");
     // Without --report: no such row on either page.
-    on_simulated("compare", d)
-        .arg("--html")
-        .arg(d.join("n.html"))
-        .arg("--markdown")
-        .arg(d.join("n.md"))
+    let mut c = on_simulated("compare", d);
+    with_files(&mut c, d, &[("--html", "n.html"), ("--markdown", "n.md")])
         .assert()
         .success();
     for f in ["n.html", "n.md"] {

@@ -319,18 +319,8 @@ fn effects_pages_are_the_json(html: &str, md: &str, rows: &[Value]) {
         ] {
             assert_eq!(page.len(), KEYS.len(), "{what} {label}: {page:?}");
             for (cell, key) in page.iter().zip(KEYS) {
-                match r["vs_truth_mean_m"][key].as_f64() {
-                    Some(v) => {
-                        let x: f64 = cell
-                            .parse()
-                            .unwrap_or_else(|e| panic!("{what} {label} {key} '{cell}': {e}"));
-                        assert!(
-                            (x - v * 1e3).abs() <= 5.0001e-4,
-                            "{what} {label} {key}: {x} mm, JSON {v} m"
-                        );
-                    }
-                    None => assert_eq!(cell, "-", "{what} {label} {key}"),
-                }
+                let want = r["vs_truth_mean_m"][key].as_f64();
+                cell_is(cell, want, &format!("{what} {label} {key}"));
                 cells += 1;
             }
         }
