@@ -1,6 +1,6 @@
 //! `urdfcal compare`: every method on the same data, a table like the paper's Table 6.
 
-use crate::common::{write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
+use crate::common::{write_all, CliError, CliResult, Files, Output};
 use crate::input::{read_poses, read_sweeps, warn_skipped, AxisArgs, InputArgs};
 use crate::table::Table;
 use serde_json::json;
@@ -11,9 +11,7 @@ use urdfcal::report::{noise_floor_mean, ErrorStats};
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
-    robot: RobotArgs,
-    #[command(flatten)]
-    tool: ToolArgs,
+    arm: super::arm_args::ArmArgs,
     /// Identification poses CSV.
     #[arg(long, value_name = "P.csv")]
     poses: PathBuf,
@@ -64,7 +62,7 @@ pub struct Args {
 
 pub fn run(a: Args) -> CliResult {
     Files::new()
-        .input("--urdf", a.robot.urdf.as_deref())
+        .input("--urdf", a.arm.robot.urdf.as_deref())
         .input("--poses", Some(&a.poses))
         .input("--validate", Some(&a.validate))
         .input("--sweeps", a.sweeps.as_deref())
@@ -74,7 +72,7 @@ pub fn run(a: Args) -> CliResult {
         .output("--markdown", a.markdown.as_deref())
         .output("--html", a.html.as_deref())
         .check()?;
-    let r = a.robot.load()?;
+    let r = a.arm.robot.load()?;
     let chain = &r.chain;
     let read = a.input.options(Some(chain))?;
     let poses = read_poses(&a.poses, "--poses", chain, &read)?;
@@ -83,7 +81,7 @@ pub fn run(a: Args) -> CliResult {
     // that fit one point per pose report that they cannot.
     let (targeted, nominal) = crate::targets::targeted(
         chain,
-        &a.tool,
+        &a.arm.tool,
         Some(&poses),
         &mut [("--validate", &mut validate)],
     )?;

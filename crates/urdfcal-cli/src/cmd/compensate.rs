@@ -1,9 +1,7 @@
 //! `urdfcal compensate`: the joint commands that make the calibrated arm reach the
 //! targets (`urdfcal::compensate`), written as a commands CSV.
 
-use crate::common::{
-    note_ignored, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs,
-};
+use crate::common::{note_ignored, write_all, CliError, CliResult, Files, Output};
 use crate::input::{at_flag, data_error, InputArgs};
 use crate::table::Table;
 use serde_json::json;
@@ -15,13 +13,11 @@ use urdfcal::data::{TargetRows, TargetSet};
 
 #[derive(clap::Args)]
 pub struct Args {
+    /// `--tool`: the controller's (nominal) tool point for joint targets, tip link
+    /// frame, metres (default: the report's nominal tool point). The calibrated model
+    /// uses the report's estimate.
     #[command(flatten)]
-    robot: RobotArgs,
-    /// The controller's (nominal) tool point for joint targets, tip link frame, metres
-    /// (default: the report's nominal tool point). The calibrated model uses the
-    /// report's estimate.
-    #[command(flatten)]
-    tool: ToolArgs,
+    arm: super::arm_args::ArmArgs,
     /// The `calibrate` report whose parameters (and compliances) make the calibrated
     /// model; --urdf must be the nominal URDF it was made for.
     #[arg(long, value_name = "R.json")]
@@ -91,15 +87,15 @@ fn check_args(a: &Args) -> CliResult {
 
 pub fn run(a: Args) -> CliResult {
     Files::new()
-        .input("--urdf", a.robot.urdf.as_deref())
+        .input("--urdf", a.arm.robot.urdf.as_deref())
         .input("--report", Some(&a.report))
         .input("--targets", Some(&a.targets))
         .output("--out", a.out.as_deref())
         .check()?;
     check_args(&a)?;
-    let r = a.robot.load()?;
-    let nominal_tool = if a.tool.is_given() {
-        Some(a.tool.single()?)
+    let r = a.arm.robot.load()?;
+    let nominal_tool = if a.arm.tool.is_given() {
+        Some(a.arm.tool.single()?)
     } else {
         None
     };

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 mod applies;
 pub mod apply;
+pub mod arm_args;
 pub mod axes;
 pub mod calibrate;
 pub mod compare;

@@ -1,6 +1,6 @@
 //! `urdfcal validate`: position errors of a (calibrated) model on measured poses.
 
-use crate::common::{write_all, CliError, CliResult, Files, Output, Robot, RobotArgs, ToolArgs};
+use crate::common::{write_all, CliError, CliResult, Files, Output, Robot};
 use crate::input::{read_poses, InputArgs};
 use crate::table::Table;
 use nalgebra::Vector3;
@@ -12,9 +12,7 @@ use urdfcal::report::{ErrorStats, PoseErrors};
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
-    robot: RobotArgs,
-    #[command(flatten)]
-    tool: ToolArgs,
+    arm: super::arm_args::ArmArgs,
     /// A `calibrate` report: on the URDF calibrate wrote its tool point (and base frame,
     /// when estimated) are used; on the URDF it was made for, every estimate.
     #[arg(long, value_name = "R.json")]
@@ -61,13 +59,13 @@ pub fn read_report(path: &Path) -> CliResult<CalibrationReport> {
 
 pub fn run(a: Args) -> CliResult {
     Files::new()
-        .input("--urdf", a.robot.urdf.as_deref())
+        .input("--urdf", a.arm.robot.urdf.as_deref())
         .input("--report", a.report.as_deref())
         .input("--compliance", a.compliance.compliance.as_deref())
         .input("--poses", Some(&a.poses))
         .output("--out", a.out.as_deref())
         .check()?;
-    let r = a.robot.load()?;
+    let r = a.arm.robot.load()?;
     let read = a.input.options(Some(&r.chain))?;
     let poses = read_poses(&a.poses, "--poses", &r.chain, &read)?;
     // Several targets per pose: one tool point each (crate::targets).
@@ -76,12 +74,12 @@ pub fn run(a: Args) -> CliResult {
         let p = chain.nominal_params_targets(&vec![Vector3::zeros(); poses.targets().len().max(1)]);
         (chain, p)
     } else {
-        crate::targets::targeted(&r.chain, &a.tool, Some(&poses), &mut [])?
+        crate::targets::targeted(&r.chain, &a.arm.tool, Some(&poses), &mut [])?
     };
     let chain = &targeted;
     let mut report_compliance = None;
     if let Some(rep) = &a.report {
-        if a.tool.is_given() {
+        if a.arm.tool.is_given() {
             return Err(CliError::input(
                 "give the tool point either with --tool or through --report, not both",
             ));
