@@ -53,14 +53,53 @@ fn joint_rows(p: &Path, names: &[&str]) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The true model of a `simulate` truth.json on `chain`, base frame dropped.
-fn true_model(truth: &Value, chain: &Chain) -> ArmModel {
+/// The true parameters of a `simulate` truth.json on `chain` (with its base frame).
+fn true_params(truth: &Value, chain: &Chain) -> Params {
     let reg = Registry::new(chain);
     let mut p = chain.nominal_params(Vector3::zeros());
     for (name, v) in truth["parameters"].as_object().unwrap() {
         p[reg.index_of(name).unwrap()] = v.as_f64().unwrap();
     }
-    ArmModel::rigid(chain, p).without_base()
+    p
+}
+
+/// The true model of a `simulate` truth.json on `chain`, base frame dropped.
+fn true_model(truth: &Value, chain: &Chain) -> ArmModel {
+    ArmModel::rigid(chain, true_params(truth, chain)).without_base()
+}
+
+/// `simulate` into `d` (its flags `simulate`), then `calibrate` (lm) its identification
+/// poses on the chain to `left_wrist` with the tool 0,0,0.16: `cal.urdf` and `r.json`.
+fn simulate_and_calibrate(d: &Path, simulate: &[&str]) {
+    urdfcal()
+        .current_dir(d)
+        .args(["simulate", "--out", "."])
+        .args(simulate)
+        .assert()
+        .success();
+    urdfcal()
+        .current_dir(d)
+        .args(["calibrate", "--urdf", "nominal.urdf", "--tip", "left_wrist"])
+        .args(["--tool", "0,0,0.16", "--poses", "identify.csv"])
+        .args(["--method", "lm", "--out", "cal.urdf", "--report", "r.json"])
+        .assert()
+        .success();
+}
+
+/// `compensate` in `d` with the report `r.json` of [`simulate_and_calibrate`] on its
+/// nominal URDF, the targets `targets`.
+fn compensate_nominal(d: &Path, targets: &str) -> assert_cmd::Command {
+    let mut c = urdfcal();
+    c.current_dir(d)
+        .args([
+            "compensate",
+            "--urdf",
+            "nominal.urdf",
+            "--tip",
+            "left_wrist",
+        ])
+        .args(["--report", "r.json", "--targets", targets]);
+    c
 }
 
 /// The campaign of the README's "Compensation" section, as it is written there.
@@ -253,52 +292,16 @@ fn compliant_arm_is_compensated_with_its_sag() {
 fn unreachable_targets_are_refused_by_name_and_nothing_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    urdfcal()
-        .current_dir(d)
-        .args([
-            "simulate",
-            "--out",
-            ".",
-            "--n-identify",
-            "40",
-            "--n-validate",
-            "5",
-        ])
-        .assert()
-        .success();
-    urdfcal()
-        .current_dir(d)
-        .args(["calibrate", "--urdf", "nominal.urdf", "--tip", "left_wrist"])
-        .args([
-            "--tool",
-            "0,0,0.16",
-            "--poses",
-            "identify.csv",
-            "--method",
-            "lm",
-        ])
-        .args(["--out", "cal.urdf", "--report", "r.json"])
-        .assert()
-        .success();
+    simulate_and_calibrate(d, &["--n-identify", "40", "--n-validate", "5"]);
     std::fs::write(
         d.join("t.csv"),
         "target,x,y,z\nnear,0.55,0.45,0.20\nfar,3,0,0\n",
     )
     .unwrap();
-    let args = [
-        "compensate",
-        "--urdf",
-        "nominal.urdf",
-        "--tip",
-        "left_wrist",
-        "--report",
-        "r.json",
-        "--targets",
-        "t.csv",
-        "--out",
-        "c.csv",
-    ];
-    let a = urdfcal().current_dir(d).args(args).assert().code(3);
+    let a = compensate_nominal(d, "t.csv")
+        .args(["--out", "c.csv"])
+        .assert()
+        .code(3);
     let err = stderr_of(&a);
     assert!(
         err.contains("1 of 2 targets of t.csv cannot be reached")
@@ -308,10 +311,8 @@ fn unreachable_targets_are_refused_by_name_and_nothing_is_written() {
     );
     assert!(!d.join("c.csv").exists());
     // --force writes the reached one, still exit 3.
-    urdfcal()
-        .current_dir(d)
-        .args(args)
-        .arg("--force")
+    compensate_nominal(d, "t.csv")
+        .args(["--out", "c.csv", "--force"])
         .assert()
         .code(3);
     let (_, rows) = csv_rows(&d.join("c.csv"));
@@ -335,35 +336,17 @@ fn unreachable_targets_are_refused_by_name_and_nothing_is_written() {
 fn measurement_frame_targets_keep_the_reports_base_frame() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    urdfcal()
-        .current_dir(d)
-        .args([
-            "simulate",
-            "--out",
-            ".",
-            "--noise-mm",
-            "0",
-            "--tracker-noise-mm",
-            "0",
-        ])
-        .args(["--n-identify", "80", "--n-validate", "5"])
-        .args(["--tracker-frame", "1.5,0.4,-0.2,0.05,-0.02,0.6"])
-        .assert()
-        .success();
-    urdfcal()
-        .current_dir(d)
-        .args(["calibrate", "--urdf", "nominal.urdf", "--tip", "left_wrist"])
-        .args([
-            "--tool",
-            "0,0,0.16",
-            "--poses",
-            "identify.csv",
-            "--method",
-            "lm",
-        ])
-        .args(["--out", "cal.urdf", "--report", "r.json"])
-        .assert()
-        .success();
+    simulate_and_calibrate(
+        d,
+        &[
+            ["--noise-mm", "0"],
+            ["--tracker-noise-mm", "0"],
+            ["--n-identify", "80"],
+            ["--n-validate", "5"],
+            ["--tracker-frame", "1.5,0.4,-0.2,0.05,-0.02,0.6"],
+        ]
+        .concat(),
+    );
     assert!(json(&d.join("r.json"))["base_frame"].is_object());
     // The true points of validate.csv, in the tracker frame, as point targets.
     let (header, rows) = csv_rows(&d.join("validate.csv"));
@@ -380,34 +363,13 @@ fn measurement_frame_targets_keep_the_reports_base_frame() {
         pts.push(Vector3::new(p[0], p[1], p[2]));
     }
     std::fs::write(d.join("t.csv"), t).unwrap();
-    urdfcal()
-        .current_dir(d)
-        .args([
-            "compensate",
-            "--urdf",
-            "nominal.urdf",
-            "--tip",
-            "left_wrist",
-        ])
-        .args([
-            "--report",
-            "r.json",
-            "--targets",
-            "t.csv",
-            "--frame",
-            "measurement",
-        ])
-        .args(["--out", "c.csv"])
+    compensate_nominal(d, "t.csv")
+        .args(["--frame", "measurement", "--out", "c.csv"])
         .assert()
         .success();
     let urdf = Urdf::from_file(&d.join("nominal.urdf")).unwrap();
     let chain = Chain::new(&urdf, "base", "left_wrist").unwrap();
-    let truth = json(&d.join("truth.json"));
-    let reg = Registry::new(&chain);
-    let mut p = chain.nominal_params(Vector3::zeros());
-    for (name, v) in truth["parameters"].as_object().unwrap() {
-        p[reg.index_of(name).unwrap()] = v.as_f64().unwrap();
-    }
+    let p = true_params(&json(&d.join("truth.json")), &chain);
     assert!(
         p.base_xyz().norm() > 1.0,
         "the tracker frame is in the truth"
@@ -425,17 +387,7 @@ fn measurement_frame_targets_keep_the_reports_base_frame() {
     );
     assert!(worst < 1e-8, "{worst}");
     // The same points taken in the base frame are other points: far from these.
-    let a = urdfcal()
-        .current_dir(d)
-        .args([
-            "compensate",
-            "--urdf",
-            "nominal.urdf",
-            "--tip",
-            "left_wrist",
-        ])
-        .args(["--report", "r.json", "--targets", "t.csv", "--json"])
-        .assert();
+    let a = compensate_nominal(d, "t.csv").arg("--json").assert();
     let out = String::from_utf8_lossy(&a.get_output().stdout).into_owned();
     if let Ok(v) = serde_json::from_str::<Value>(&out) {
         for (k, tj) in v["targets"].as_array().unwrap().iter().enumerate() {
