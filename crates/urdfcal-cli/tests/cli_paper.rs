@@ -27,5 +27,7 @@ mod relin;
 mod simulate;
 #[path = "cli_paper/twin.rs"]
 mod twin;
+#[path = "cli_paper/twin_setup.rs"]
+mod twin_setup;
 #[path = "cli_paper/twin_study.rs"]
 mod twin_study;

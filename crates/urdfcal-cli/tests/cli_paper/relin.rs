@@ -3,36 +3,19 @@
 //! and the validation error against the truth (the `x_true` columns) is below 1e-9 m.
 
 use super::helpers::*;
+use super::twin_setup::*;
 
 #[test]
 fn one_calibrate_recovers_the_noise_free_twin_with_large_orientation_errors() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
-    urdfcal()
-        .args([
-            "simulate",
-            "--scenario",
-            "paper-experiment",
-            "--effects",
-            "none",
-        ])
-        .args(["--tracker-frame", "0,0,0,0,0,0", "--out"])
-        .arg(d)
-        .assert()
-        .success();
+    simulate_twin_into(d, &["--effects", "none", "--tracker-frame", "0,0,0,0,0,0"]);
     for params in [
         "positions,orientations,offsets,tool",
         "positions,orientations,offsets,tool,base",
     ] {
         let report = d.join("report.json");
-        let a = urdfcal()
-            .arg("calibrate")
-            .arg("--urdf")
-            .arg(d.join("nominal.urdf"))
-            .args(["--tip", "left_wrist", "--tool", "0,0,0.1586", "--poses"])
-            .arg(d.join("identify.csv"))
-            .arg("--validate")
-            .arg(d.join("validate.csv"))
+        let a = on_twin("calibrate", d)
             .args(["--params", params, "--sigma-mm", "0", "--force", "--out"])
             .arg(d.join("cal.urdf"))
             .arg("--report")

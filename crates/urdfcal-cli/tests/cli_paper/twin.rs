@@ -1,15 +1,30 @@
 //! `simulate --scenario paper-experiment` and `compare --truth` on the twin.
 
 use super::helpers::*;
+use super::twin_setup::*;
 
+/// The twin with 60 + 30 poses (and the flags `extra`) in `dir`.
 fn twin(dir: &std::path::Path, extra: &[&str]) {
-    urdfcal()
-        .args(["simulate", "--scenario", "paper-experiment", "--out"])
-        .arg(dir)
-        .args(["--n-identify", "60", "--n-validate", "30"])
-        .args(extra)
+    simulate_twin_into(
+        dir,
+        &[&["--n-identify", "60", "--n-validate", "30"], extra].concat(),
+    );
+}
+
+/// `compare --truth truth.json --json` on the twin in `d` (with `--sweeps` of the
+/// file `sweeps` in `d`, if given): its JSON.
+fn compare_with_truth(d: &std::path::Path, sweeps: Option<&str>) -> serde_json::Value {
+    let mut c = on_twin("compare", d);
+    if let Some(s) = sweeps {
+        c.arg("--sweeps").arg(d.join(s));
+    }
+    let a = c
+        .arg("--truth")
+        .arg(d.join("truth.json"))
+        .arg("--json")
         .assert()
         .success();
+    json_of(&a)
 }
 
 #[test]
@@ -30,22 +45,7 @@ fn the_twin_writes_its_effects_and_compare_prints_the_papers_figures() {
     let head = text(&t.path().join("identify.csv"));
     assert!(head.lines().next().unwrap().contains(",sigma,"));
     let d = t.path();
-    let a = urdfcal()
-        .arg("compare")
-        .arg("--urdf")
-        .arg(d.join("nominal.urdf"))
-        .args(["--tip", "left_wrist", "--tool", "0,0,0.1586", "--poses"])
-        .arg(d.join("identify.csv"))
-        .arg("--validate")
-        .arg(d.join("validate.csv"))
-        .arg("--sweeps")
-        .arg(d.join("sweeps.csv"))
-        .arg("--truth")
-        .arg(d.join("truth.json"))
-        .arg("--json")
-        .assert()
-        .success();
-    let j = json_of(&a);
+    let j = compare_with_truth(d, Some("sweeps.csv"));
     assert_eq!(j["twin"], true);
     let b = &j["bound_full_model"];
     assert!(b["vs_truth_mean_m"].as_f64().unwrap() > 1e-4, "{b}");
@@ -88,32 +88,8 @@ fn with_every_effect_off_the_twin_has_no_sigma_and_exact_points() {
 fn with_compliance_identified_lm_and_ekf_reach_the_full_models_bound() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
-    urdfcal()
-        .args([
-            "simulate",
-            "--scenario",
-            "paper-experiment",
-            "--seed",
-            "0",
-            "--out",
-        ])
-        .arg(d)
-        .assert()
-        .success();
-    let a = urdfcal()
-        .arg("compare")
-        .arg("--urdf")
-        .arg(d.join("nominal.urdf"))
-        .args(["--tip", "left_wrist", "--tool", "0,0,0.1586", "--poses"])
-        .arg(d.join("identify.csv"))
-        .arg("--validate")
-        .arg(d.join("validate.csv"))
-        .arg("--truth")
-        .arg(d.join("truth.json"))
-        .arg("--json")
-        .assert()
-        .success();
-    let j = json_of(&a);
+    simulate_twin_into(d, &["--seed", "0"]);
+    let j = compare_with_truth(d, None);
     let bound = j["bound_full_model"]["vs_truth_mean_m"].as_f64().unwrap();
     let vs_truth = |name: &str| {
         j["methods"]

@@ -33,13 +33,8 @@ fn method<'a>(j: &'a Value, name: &str) -> &'a Value {
 }
 
 fn simulate_twin(d: &Path, seed: &str, extra: &[&str]) {
-    urdfcal()
-        .current_dir(d)
-        .args(["simulate", "--scenario", "paper-experiment", "--out", "."])
-        .args(["--n-identify", "60", "--n-validate", "30", "--seed", seed])
-        .args(extra)
-        .assert()
-        .success();
+    let counts = ["--n-identify", "60", "--n-validate", "30", "--seed", seed];
+    super::twin_setup::simulate_twin_into(d, &[&counts[..], extra].concat());
 }
 
 fn compare_twin(d: &Path, extra: &[&str]) -> Value {
