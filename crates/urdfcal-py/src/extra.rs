@@ -360,11 +360,13 @@ pub fn torques<'py>(
 /// every method on each (``urdfcal study``); the scenario and simulation arguments as
 /// :func:`simulate`.
 ///
-/// Returns a dict: ``trials`` (per trial: ``seed``, ``before`` and per method ``name``
-/// with ``validate`` error statistics or ``error``) and ``rows`` (per method: ``name``,
-/// ``vs_measured_mean_m`` and ``vs_truth_mean_m`` as ``(median, p5, p95)`` over the
-/// trials, ``failed``: how many trials it could not run; first the nominal model's row,
-/// as the CLI's table).
+/// Returns a dict: ``trials`` (per trial: ``seed``, ``before``, per method ``name``
+/// with ``validate`` error statistics or ``error``, and the estimation bounds
+/// ``bound`` and ``lm_bound``: ``vs_measured_mean_m``, ``vs_truth_mean_m`` and
+/// ``parameters``, or None) and ``rows``, the CLI's table (the nominal model's row,
+/// one per method, then the estimation bounds' rows: ``name``, ``vs_measured_mean_m``
+/// and ``vs_truth_mean_m`` as ``(median, p5, p95)`` over the trials, ``failed``: how
+/// many trials it could not run, ``error``: the first failure's reason or None).
 #[pyfunction]
 #[pyo3(signature = (scenario = "paper-table3", robot = None, base = None, tip = None, tool = (0.0, 0.0, 0.0), trials = 100, n_identify = 150, n_validate = 150, noise = 1e-3, sigma_pos = 2e-3, sigma_rot = 5e-3, seed = 0))]
 #[allow(clippy::too_many_arguments)]
@@ -383,7 +385,7 @@ pub fn study<'py>(
     sigma_rot: f64,
     seed: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    use urdfcal::calibrate::study::{median_band, run_trials};
+    use urdfcal::calibrate::study::run_trials;
     if trials == 0 {
         return Err(option(py, "trials must be at least 1, got 0", None));
     }
@@ -443,36 +445,33 @@ pub fn study<'py>(
             ms.append(md)?;
         }
         td.set_item("methods", ms)?;
+        for (key, bound, k) in [
+            ("bound", t.bound, Some(t.bound_params)),
+            ("lm_bound", t.nonlinear_bound, t.nonlinear_bound_params),
+        ] {
+            let b = bound
+                .map(|b| -> PyResult<_> {
+                    let bd = PyDict::new(py);
+                    bd.set_item("vs_measured_mean_m", b.vs_measured_mean_m)?;
+                    bd.set_item("vs_truth_mean_m", b.vs_truth_mean_m)?;
+                    bd.set_item("parameters", k)?;
+                    Ok(bd)
+                })
+                .transpose()?;
+            td.set_item(key, b)?;
+        }
         list.append(td)?;
     }
+    // The CLI's table (urdfcal::calibrate::study_rows): the nominal model, the methods
+    // and the estimation bounds.
     let rows = pyo3::types::PyList::empty(py);
-    let before: Vec<f64> = result.iter().map(|t| t.before.vs_measured.mean_m).collect();
-    let before_truth: Vec<f64> = result
-        .iter()
-        .filter_map(|t| t.before.vs_truth.map(|s| s.mean_m))
-        .collect();
-    let rd = PyDict::new(py);
-    rd.set_item("name", "nominal (before)")?;
-    rd.set_item("vs_measured_mean_m", median_band(&before))?;
-    rd.set_item("vs_truth_mean_m", median_band(&before_truth))?;
-    rd.set_item("failed", 0)?;
-    rows.append(rd)?;
-    for spec in &methods {
-        let ok: Vec<_> = result
-            .iter()
-            .filter_map(|t| t.methods.iter().find(|m| m.name == spec.name))
-            .filter_map(|m| m.result.as_ref().ok())
-            .collect();
-        let meas: Vec<f64> = ok.iter().map(|(_, s)| s.vs_measured.mean_m).collect();
-        let truth: Vec<f64> = ok
-            .iter()
-            .filter_map(|(_, s)| s.vs_truth.map(|v| v.mean_m))
-            .collect();
+    for r in urdfcal::calibrate::study_rows::study_rows(&result) {
         let rd = PyDict::new(py);
-        rd.set_item("name", &spec.name)?;
-        rd.set_item("vs_measured_mean_m", median_band(&meas))?;
-        rd.set_item("vs_truth_mean_m", median_band(&truth))?;
-        rd.set_item("failed", result.len() - ok.len())?;
+        rd.set_item("name", &r.name)?;
+        rd.set_item("vs_measured_mean_m", r.meas)?;
+        rd.set_item("vs_truth_mean_m", r.truth)?;
+        rd.set_item("failed", r.failed)?;
+        rd.set_item("error", r.error)?;
         rows.append(rd)?;
     }
     let d = PyDict::new(py);

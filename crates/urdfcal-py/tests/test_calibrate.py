@@ -168,18 +168,40 @@ def test_gil_released_threads_agree():
 
 def test_study_equals_cli(cli):
     """urdfcal.study runs the same seeded trials as `urdfcal study` (in parallel; the
-    rows are the same medians and bands to 1e-12)."""
+    rows, the estimation bounds' too, are the same medians and bands to 1e-12)."""
     r = cli("study", "--trials", 3, "--n-identify", 60, "--n-validate", 40, "--seed", 5, "--json")
-    # The CLI's table adds the estimation bounds' rows; study returns the methods'.
-    rows = [row for row in json.loads(r.stdout)["rows"] if not row["name"].startswith("estimation bound")]
+    rows = json.loads(r.stdout)["rows"]
     st = urdfcal.study(trials=3, n_identify=60, n_validate=40, seed=5)
     assert [t["seed"] for t in st["trials"]] == [5, 6, 7]
     assert [row["name"] for row in st["rows"]] == [row["name"] for row in rows]
+    assert sum(row["name"].startswith("estimation bound") for row in st["rows"]) == 2
     for mine, theirs in zip(st["rows"], rows):
         assert mine["failed"] == theirs["failed"]
+        assert (mine["error"] is None) == (mine["failed"] == 0), mine
         for key in ("vs_measured_mean_m", "vs_truth_mean_m"):
             got = dict(zip(("median", "p5", "p95"), mine[key]))
             close(theirs[key], got, f"{mine['name']}.{key}")
+
+
+def test_study_bound_rows_are_the_trials_bounds():
+    """The bound rows of urdfcal.study: numpy's median and 5/95 % percentiles (linear)
+    of the trials' own bounds, under the labels with the trials' parameter counts."""
+    st = urdfcal.study(trials=4, n_identify=60, n_validate=30, seed=11)
+    rows = {row["name"]: row for row in st["rows"]}
+    for key, label in (("bound", "estimation bound (paper's {} positions)"),
+                       ("lm_bound", "estimation bound (lm's {} parameters)")):
+        bounds = [t[key] for t in st["trials"]]
+        assert all(b is not None for b in bounds), key
+        counts = {b["parameters"] for b in bounds}
+        assert len(counts) == 1, counts
+        row = rows[label.format(counts.pop())]
+        assert row["failed"] == 0 and row["error"] is None
+        for col in ("vs_measured_mean_m", "vs_truth_mean_m"):
+            v = np.array([b[col] for b in bounds])
+            want = (np.median(v), np.percentile(v, 5), np.percentile(v, 95))
+            for got, w in zip(row[col], want):
+                assert math.isclose(got, w, rel_tol=1e-12, abs_tol=1e-15), (key, col, row[col], want)
+            assert 0 < row[col][1] <= row[col][0] <= row[col][2]
 
 
 def test_text_outputs_equal_cli(cli, work):

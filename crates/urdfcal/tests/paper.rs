@@ -9,3 +9,5 @@ mod paper_recovery;
 mod paper_scheme;
 #[path = "paper/paper_study.rs"]
 mod paper_study;
+#[path = "paper/paper_study_rows.rs"]
+mod paper_study_rows;

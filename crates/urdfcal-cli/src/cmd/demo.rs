@@ -108,7 +108,7 @@ pub fn run(a: Args) -> CliResult {
         println!();
         print!(
             "{}",
-            crate::cmd::study::render(&crate::cmd::study::summarise(&trials), sigma)
+            crate::cmd::study::render(&urdfcal::calibrate::study_rows::study_rows(&trials), sigma)
         );
         study = Some(trials);
     }

@@ -6,7 +6,7 @@ use crate::table::Table;
 use serde_json::json;
 use std::path::PathBuf;
 use urdfcal::calibrate::compare::all_methods;
-use urdfcal::calibrate::study::{median_band, run_trials, Trial};
+use urdfcal::calibrate::study::{run_trials, Trial};
 use urdfcal::report::noise_floor_mean;
 use urdfcal::sim::{self, Scenario, ScenarioKind};
 use urdfcal::urdf::Urdf;
@@ -136,7 +136,7 @@ pub fn run(a: Args) -> CliResult {
             .flat_map(|t| t.methods.iter().map(|m| m.result.as_ref().err())),
         "--n-identify",
     )?;
-    let rows = summarise(&trials);
+    let rows = urdfcal::calibrate::study_rows::study_rows(&trials);
     if a.html.is_some() || a.markdown.is_some() {
         let subtitle = format!(
             "{} trials of scenario {} (seeds {}..{}), {} + {} poses, noise {} mm per axis",
@@ -211,100 +211,8 @@ pub fn all_failed<'a, E: std::fmt::Display + 'a>(
     }
 }
 
-/// One row of a study: median and 5–95 % band of the validation mean error.
-pub struct Row {
-    pub name: String,
-    pub meas: (f64, f64, f64),
-    pub truth: (f64, f64, f64),
-    pub failed: usize,
-    /// The first trial's reason, when the method failed in some trial.
-    pub error: Option<String>,
-}
-
-pub fn summarise(trials: &[Trial]) -> Vec<Row> {
-    let n = trials.len();
-    let mut rows = vec![Row {
-        name: "nominal (before)".into(),
-        meas: median_band(
-            &trials
-                .iter()
-                .map(|t| t.before.vs_measured.mean_m)
-                .collect::<Vec<_>>(),
-        ),
-        truth: median_band(
-            &trials
-                .iter()
-                .filter_map(|t| t.before.vs_truth.map(|s| s.mean_m))
-                .collect::<Vec<_>>(),
-        ),
-        failed: 0,
-        error: None,
-    }];
-    for (k, m) in trials[0].methods.iter().enumerate() {
-        let ok: Vec<_> = trials
-            .iter()
-            .filter_map(|t| t.methods[k].result.as_ref().ok())
-            .collect();
-        rows.push(Row {
-            name: m.name.clone(),
-            meas: median_band(
-                &ok.iter()
-                    .map(|(_, s)| s.vs_measured.mean_m)
-                    .collect::<Vec<_>>(),
-            ),
-            truth: median_band(
-                &ok.iter()
-                    .filter_map(|(_, s)| s.vs_truth.map(|x| x.mean_m))
-                    .collect::<Vec<_>>(),
-            ),
-            failed: n - ok.len(),
-            error: trials
-                .iter()
-                .find_map(|t| t.methods[k].result.as_ref().err())
-                .map(|e| e.to_string()),
-        });
-    }
-    if trials.iter().any(|t| t.nonlinear_bound.is_some()) {
-        rows.push(Row {
-            name: lm_bound_label(trials),
-            meas: median_band(
-                &trials
-                    .iter()
-                    .filter_map(|t| t.nonlinear_bound.map(|b| b.vs_measured_mean_m))
-                    .collect::<Vec<_>>(),
-            ),
-            truth: median_band(
-                &trials
-                    .iter()
-                    .filter_map(|t| t.nonlinear_bound.map(|b| b.vs_truth_mean_m))
-                    .collect::<Vec<_>>(),
-            ),
-            failed: 0,
-            error: None,
-        });
-    }
-    rows.push(Row {
-        name: format!(
-            "estimation bound (paper's {} positions)",
-            trials[0].bound_params
-        ),
-        meas: median_band(
-            &trials
-                .iter()
-                .filter_map(|t| t.bound.map(|b| b.vs_measured_mean_m))
-                .collect::<Vec<_>>(),
-        ),
-        truth: median_band(
-            &trials
-                .iter()
-                .filter_map(|t| t.bound.map(|b| b.vs_truth_mean_m))
-                .collect::<Vec<_>>(),
-        ),
-        failed: 0,
-        error: None,
-    });
-    rows
-}
+/// One row of a study (the library's [`urdfcal::calibrate::study_rows`]).
+pub use urdfcal::calibrate::study_rows::StudyRow as Row;
 
 pub fn render(rows: &[Row], sigma: f64) -> String {
     render_with_floor(rows, noise_floor_mean(sigma))
@@ -353,18 +261,4 @@ pub fn render_with_floor(rows: &[Row], floor_m: f64) -> String {
         t.render(),
         mm(floor_m)
     )
-}
-
-/// The label of lm's bound with its parameter count (a range when the trials differ,
-/// e.g. where the solution check fixed a parameter in some of them).
-fn lm_bound_label(trials: &[Trial]) -> String {
-    let ks: Vec<usize> = trials
-        .iter()
-        .filter_map(|t| t.nonlinear_bound_params)
-        .collect();
-    match (ks.iter().min(), ks.iter().max()) {
-        (Some(a), Some(b)) if a == b => format!("estimation bound (lm's {a} parameters)"),
-        (Some(a), Some(b)) => format!("estimation bound (lm's {a}-{b} parameters)"),
-        _ => "estimation bound (lm's parameters)".into(),
-    }
 }

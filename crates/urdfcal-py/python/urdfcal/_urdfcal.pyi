@@ -221,4 +221,6 @@ def study(
     sigma_rot: float = 5e-3,
     seed: int = 0,
 ) -> Dict[str, Any]:
-    """Seeded simulation trials of every method, in parallel (urdfcal study)."""
+    """Seeded simulation trials of every method, in parallel (urdfcal study): ``trials``
+    (per trial its errors and estimation bounds) and ``rows`` (the CLI's table, the
+    bounds' rows too)."""

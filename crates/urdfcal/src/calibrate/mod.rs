@@ -4,8 +4,8 @@
 //! measurement models ([`crate::problem`]), the identifiability analysis
 //! ([`crate::params::selection`], driven by [`identify`]) and the estimators
 //! ([`crate::estimate`]). [`compare`] runs every method on one data set (with or
-//! without the truth), [`study`] over seeded simulations, and [`report`] assembles the
-//! JSON report of a calibration.
+//! without the truth), [`study`] over seeded simulations ([`study_rows`] its summary
+//! table), and [`report`] assembles the JSON report of a calibration.
 //!
 //! Methods (the paper's §2 and its Table 6):
 //!
@@ -48,6 +48,7 @@ mod result;
 mod run;
 pub mod select;
 pub mod study;
+pub mod study_rows;
 pub mod twin;
 pub mod twin_study;
 pub mod verdict;

@@ -1,7 +1,7 @@
 //! `urdfcal study --scenario paper-experiment`: the digital twin over seeds
 //! ([`urdfcal::calibrate::twin_study`]), and `--effects-table`.
 
-use super::{all_failed, render_with_floor, summarise, Args, Row};
+use super::{all_failed, render_with_floor, Args, Row};
 use crate::common::{CliError, CliResult, Files};
 use crate::table::Table;
 use serde_json::json;
@@ -74,7 +74,7 @@ pub fn run(a: &Args, n: usize) -> CliResult {
             .flat_map(|t| t.methods.iter().map(|m| m.result.as_ref().err())),
         "--n-identify",
     )?;
-    let mut rows = summarise(&inner);
+    let mut rows = urdfcal::calibrate::study_rows::study_rows(&inner);
     rows.push(full_bound_row(&trials));
     let floor = median_band(&trials.iter().map(|t| t.noise_floor_m).collect::<Vec<_>>()).0;
     let ratios = ratio_to_full_bound(&trials, LM_COMPLIANCE);
