@@ -220,6 +220,18 @@ fn comparison_and_study_pages_are_self_contained() {
         },
         &methods,
     );
+    // A prior calibration's row: mean 1.25, max 3.5, std 0.75, vs truth 0.5 mm.
+    let stats = |mean_m: f64, max_m: f64, std_m: f64| urdfcal::report::ErrorStats {
+        n: 3,
+        mean_m,
+        max_m,
+        std_m,
+        rms_m: mean_m,
+    };
+    let prior = urdfcal::report::ErrorSummary {
+        vs_measured: stats(1.25e-3, 3.5e-3, 0.75e-3),
+        vs_truth: Some(stats(0.5e-3, 1e-3, 0.1e-3)),
+    };
     let page = ComparisonPage {
         title: "compare <all>",
         subtitle: "",
@@ -230,6 +242,7 @@ fn comparison_and_study_pages_are_self_contained() {
             validate_file: "v.csv",
             n_validate: s.validate.len(),
             noise_floor_m: 1.6e-3,
+            prior: Some(("prior calibration (r.json)", prior)),
         },
         chain: &s.robot.chain,
         nominal: &s.robot.nominal_params,
@@ -247,6 +260,14 @@ fn comparison_and_study_pages_are_self_contained() {
     }
     assert!(html
         .contains("<td class=\"n\">10.000</td><td class=\"n\">20.000</td><td class=\"n\">-</td>"));
+    assert!(html.contains(
+        "<td>prior calibration (r.json)</td><td class=\"n\">1.250</td><td class=\"n\">3.500</td><td class=\"n\">0.750</td><td class=\"n\">0.500</td>"
+    ));
+    let md = urdfcal::export::comparison_markdown(&c, &page.summary);
+    assert!(
+        md.contains("| prior calibration (r.json) | 1.250 | 3.500 | 0.750 | 0.500 |"),
+        "{md}"
+    );
     let trials = run_trials(
         |_| sim::paper_robot(&Urdf::baxter(), false),
         &opts(25),
@@ -280,4 +301,39 @@ fn comparison_and_study_pages_are_self_contained() {
     for m in &methods[..4] {
         assert!(html.contains(&esc(&m.name)), "{}", m.name);
     }
+}
+
+#[test]
+fn an_effects_table_page_shows_its_figures_in_mm_and_escapes_its_labels() {
+    use urdfcal::export::html::{effects_table_html, effects_table_markdown, EffectsTable};
+    let rows = vec![
+        ("all <x> | y".to_string(), vec![1.2345e-3, f64::NAN]),
+        ("none".to_string(), vec![0.0, 2e-6]),
+    ];
+    let t = EffectsTable {
+        title: "effects",
+        subtitle: "1 trial",
+        columns: &["lm", "bound"],
+        rows: &rows,
+        note: "σ floored",
+    };
+    let html = effects_table_html(&t);
+    assert_eq!(check_page(&html), 0);
+    assert!(html.contains("<th>effects</th><th class=\"n\">lm</th><th class=\"n\">bound</th>"));
+    assert!(html.contains(
+        "<td>all &lt;x&gt; | y</td><td class=\"n\">1.234</td><td class=\"n\">-</td></tr>"
+    ));
+    assert!(html.contains("<td>none</td><td class=\"n\">0.000</td><td class=\"n\">0.002</td>"));
+    assert!(html.contains("σ floored"));
+    let md = effects_table_markdown(&t);
+    assert!(md.starts_with("## effects\n\n1 trial\n"), "{md}");
+    assert!(
+        md.contains("| effects | lm | bound |\n| --- | ---: | ---: |\n"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| all <x> \\| y | 1.234 | - |\n| none | 0.000 | 0.002 |\n"),
+        "{md}"
+    );
+    assert!(md.trim_end().ends_with("σ floored"), "{md}");
 }

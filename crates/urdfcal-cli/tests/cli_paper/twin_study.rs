@@ -33,13 +33,8 @@ fn method<'a>(j: &'a Value, name: &str) -> &'a Value {
 }
 
 fn simulate_twin(d: &Path, seed: &str, extra: &[&str]) {
-    urdfcal()
-        .current_dir(d)
-        .args(["simulate", "--scenario", "paper-experiment", "--out", "."])
-        .args(["--n-identify", "60", "--n-validate", "30", "--seed", seed])
-        .args(extra)
-        .assert()
-        .success();
+    let counts = ["--n-identify", "60", "--n-validate", "30", "--seed", seed];
+    super::twin_setup::simulate_twin_into(d, &[&counts[..], extra].concat());
 }
 
 fn compare_twin(d: &Path, extra: &[&str]) -> Value {
@@ -109,10 +104,13 @@ fn the_twins_study_keeps_lm_with_compliance_within_20_percent_of_the_full_bound(
 
 #[test]
 fn the_effects_table_has_every_row_and_matches_the_study_of_one_configuration() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
     let a = urdfcal()
+        .current_dir(d)
         .args(["study", "--scenario", "paper-experiment", "--effects-table"])
         .args(["--trials", "1", "--n-identify", "40", "--n-validate", "20"])
-        .arg("--json")
+        .args(["--json", "--html", "e.html", "--markdown", "e.md"])
         .assert()
         .success();
     let j = json_of(&a);
@@ -123,6 +121,7 @@ fn the_effects_table_has_every_row_and_matches_the_study_of_one_configuration() 
     assert_eq!(labels[1], "all but compliance");
     assert_eq!(labels[6], "compliance alone");
     assert_eq!(labels[11], "none");
+    effects_pages_are_the_json(&text(&d.join("e.html")), &text(&d.join("e.md")), rows);
     let get = |label: &str, col: &str| -> f64 {
         rows.iter().find(|r| r["label"] == label).unwrap()["vs_truth_mean_m"][col]
             .as_f64()
@@ -219,9 +218,21 @@ fn compare_reports_a_prior_calibration_as_validate_does() {
         .map(|n| read(&d.join(n)))
         .collect();
     // With its compliances (applied by default).
-    let c = compare_twin(d, &["--report", "rc.json"]);
+    let pages = [
+        ["--report", "rc.json"],
+        ["--html", "c.html"],
+        ["--markdown", "c.md"],
+    ];
+    let c = compare_twin(d, &pages.concat());
     let p = &c["prior_calibration"];
-    assert_eq!(p["name"], "prior calibration (rc.json) + its compliance");
+    let label = "prior calibration (rc.json) + its compliance";
+    assert_eq!(p["name"], label);
+    // The pages show the row as the terminal does, with the JSON's figures.
+    let html = text(&d.join("c.html"));
+    let md = text(&d.join("c.md"));
+    let h = assert_cells_are_the_json(&html_row(&html, label), p, "HTML");
+    let mk = assert_cells_are_the_json(&markdown_row(&md, label), p, "Markdown");
+    println!("prior row [mm]: HTML {h:?}, Markdown {mk:?}");
     let row = method(&c, "prior calibration (rc.json)");
     let (m, tr) = (
         row["vs_measured"]["mean_m"].as_f64().unwrap(),
@@ -273,4 +284,45 @@ fn compare_reports_a_prior_calibration_as_validate_does() {
     {
         assert_eq!(&read(&d.join(n)), before, "{n} changed");
     }
+}
+
+/// The `--effects-table` pages: every row of the JSON, each cell its figure (mm, three
+/// decimals; `-` for null), the columns in the terminal's order.
+fn effects_pages_are_the_json(html: &str, md: &str, rows: &[Value]) {
+    const KEYS: [&str; 7] = [
+        "nominal",
+        "axis + kf (paper kf settings, tls planes)",
+        "lsq (positions)",
+        "axis (tls planes, nominal positions)",
+        "lm (geometry only)",
+        "lm (geometry + compliance)",
+        "bound of the full model",
+    ];
+    let heads = "| effects | nominal | axis+kf | lsq | axis | lm geometry | lm + compliance | full-model bound |";
+    assert!(md.lines().any(|l| l == heads), "{md}");
+    assert!(html.contains("<th>effects</th><th class=\"n\">nominal</th>"));
+    let lower = html.to_lowercase();
+    for bad in ["http", "src=", "href=", "<script", "<link", "<img"] {
+        assert!(!lower.contains(bad), "the effects page contains {bad}");
+    }
+    let mut cells = 0;
+    for r in rows {
+        let label = r["label"].as_str().unwrap();
+        for (what, page) in [
+            ("HTML", html_row(html, label)),
+            ("Markdown", markdown_row(md, label)),
+        ] {
+            assert_eq!(page.len(), KEYS.len(), "{what} {label}: {page:?}");
+            for (cell, key) in page.iter().zip(KEYS) {
+                let want = r["vs_truth_mean_m"][key].as_f64();
+                cell_is(cell, want, &format!("{what} {label} {key}"));
+                cells += 1;
+            }
+        }
+    }
+    assert_eq!(cells, 2 * 12 * KEYS.len());
+    println!(
+        "effects pages: {cells} cells equal the JSON's; all: {:?}",
+        html_row(html, "all")
+    );
 }
