@@ -1,6 +1,7 @@
 //! Re-linearisation of `lm` at the folded estimate (`calibrate/relin.rs`): noise-free
 //! twin data (the paper's Table 1 orientations, tens of mrad) are recovered to 1e-9 by
-//! one `calibrate`, geometry alone and with the joint compliances. The truth is checked
+//! one `calibrate`, geometry alone and with the joint compliances (to 2e-9 with the
+//! tracker frame and `base` as well: 1.2e-9 m measured, see the test). The truth is checked
 //! against the simulator's true parameters and the twin's compliances, the predictions
 //! against the truth's forward kinematics (not the fit's residuals).
 
@@ -185,4 +186,54 @@ fn noise_free_compliant_twin_recovers_the_compliances_with_lm() {
         let tol_m = if default_frame { 2e-9 } else { 1e-9 };
         assert!(ev < tol_m, "{ev}");
     }
+}
+
+/// On noisy data (the default `simulate` scenario: σ = 1 mm, the tool point on w2's axis)
+/// a pass lowers χ² by less than the noise: it is discarded and the first fit stands,
+/// bit for bit. Its cost is one capped fit (the folded analysis frees w2's tilt, which
+/// the check then finds undetermined) and a one-iteration refit.
+#[test]
+fn on_noisy_data_the_passes_are_discarded_and_the_first_fit_stands() {
+    let s = urdfcal::sim::simulate(
+        urdfcal::sim::paper_robot(&Urdf::baxter(), false).unwrap(),
+        &SimOptions::default(),
+    )
+    .unwrap();
+    let o = CalibrateOptions {
+        method: Method::Lm,
+        ..CalibrateOptions::default()
+    };
+    let cal = calibrate(
+        &s.robot.chain,
+        &s.robot.nominal_params,
+        Some(&s.identify),
+        None,
+        &o,
+    )
+    .unwrap();
+    let lm = cal.lm.as_ref().unwrap();
+    let legs: Vec<_> = lm
+        .legs
+        .iter()
+        .map(|g| (g.role.as_str(), g.iterations, g.cost))
+        .collect();
+    println!(
+        "noisy: passes {}, changes {:?}, iterations {}, legs {legs:?}, held {:?}",
+        lm.passes, lm.pass_changes, lm.iterations, lm.held
+    );
+    assert!(lm.converged);
+    // The first fit's legs (capped fit, its refit), then the pass's.
+    let n_first = legs.iter().take_while(|l| l.0 != "relinearised").count();
+    assert!(n_first >= 1 && n_first < legs.len(), "{legs:?}");
+    let first_iterations: usize = legs[..n_first].iter().map(|l| l.1).sum();
+    // One pass ran and was discarded: the reported fit is the first one, bit for bit.
+    assert_eq!(lm.passes, 2, "{legs:?}");
+    assert_eq!(lm.cost, legs[n_first - 1].2, "{legs:?}");
+    assert!(lm.held.is_empty() && lm.pass_fixed.is_none());
+    // A pass costs at most its capped fit (30) and a refit, not the full budget (100).
+    assert!(
+        lm.iterations <= first_iterations + 31,
+        "{} after {first_iterations}",
+        lm.iterations
+    );
 }
