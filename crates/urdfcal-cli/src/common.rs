@@ -475,6 +475,19 @@ pub struct Output<'a> {
     pub in_place: bool,
 }
 
+/// Writes new text files (none in place) by [`write_all`]: every one or none.
+pub fn write_texts<P: AsRef<Path>>(texts: &[(P, String)]) -> CliResult {
+    let outputs: Vec<Output> = texts
+        .iter()
+        .map(|(p, t)| Output {
+            path: p.as_ref(),
+            bytes: t.as_bytes(),
+            in_place: false,
+        })
+        .collect();
+    write_all(&outputs)
+}
+
 /// Writes every output or none: each to a temporary file in its target's folder
 /// (flushed to disk), then the in-place backups, then the renames in order. On any
 /// error the temporary files (and the backups, if nothing was renamed) are removed.

@@ -38,6 +38,18 @@ fn twin(effects: &[Effect], default_frame: bool) -> (Simulation, TwinTruth) {
     simulate_twin(robot, &urdf, &SimOptions::default(), &t).unwrap()
 }
 
+/// `calibrate` on the simulation's identification poses from its nominal parameters.
+fn calibrate_on(s: &Simulation, o: &CalibrateOptions) -> Calibration {
+    calibrate(
+        &s.robot.chain,
+        &s.robot.nominal_params,
+        Some(&s.identify),
+        None,
+        o,
+    )
+    .unwrap()
+}
+
 fn fit(s: &Simulation, method: Method, groups: &[Group], compliance: bool) -> Calibration {
     let mut o = CalibrateOptions {
         method,
@@ -58,14 +70,7 @@ fn fit(s: &Simulation, method: Method, groups: &[Group], compliance: bool) -> Ca
             .unwrap(),
         );
     }
-    let cal = calibrate(
-        &s.robot.chain,
-        &s.robot.nominal_params,
-        Some(&s.identify),
-        None,
-        &o,
-    )
-    .unwrap();
+    let cal = calibrate_on(s, &o);
     let lm = cal.lm.as_ref();
     println!(
         "{method:?} {groups:?}: passes {:?}, changes {:?}, legs {:?}",
@@ -203,14 +208,7 @@ fn on_noisy_data_the_passes_are_discarded_and_the_first_fit_stands() {
         method: Method::Lm,
         ..CalibrateOptions::default()
     };
-    let cal = calibrate(
-        &s.robot.chain,
-        &s.robot.nominal_params,
-        Some(&s.identify),
-        None,
-        &o,
-    )
-    .unwrap();
+    let cal = calibrate_on(&s, &o);
     let lm = cal.lm.as_ref().unwrap();
     let legs: Vec<_> = lm
         .legs

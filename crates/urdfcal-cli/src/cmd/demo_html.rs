@@ -2,7 +2,7 @@
 //! ([`urdfcal::export::html::comparison_html`], [`urdfcal::export::comparison_markdown`]),
 //! with the truth of the simulation, the paper's Table 4 and, with `--trials`, the study.
 
-use crate::common::{write_all, CliResult, Output};
+use crate::common::{write_texts, CliResult};
 use std::path::Path;
 use urdfcal::calibrate::compare::Comparison;
 use urdfcal::calibrate::study::Trial;
@@ -81,15 +81,7 @@ pub fn write(
         };
         texts.push((p, comparison_html(&page)));
     }
-    let outputs: Vec<Output> = texts
-        .iter()
-        .map(|(p, t)| Output {
-            path: p,
-            bytes: t.as_bytes(),
-            in_place: false,
-        })
-        .collect();
-    write_all(&outputs)
+    write_texts(&texts)
 }
 
 /// Refuses, before a long run, an output whose folder does not exist (the write at the

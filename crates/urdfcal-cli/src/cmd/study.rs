@@ -1,7 +1,7 @@
 //! `urdfcal study`: Monte Carlo over seeded trials, every method against the bound.
 
 use crate::cmd::simulate::SimArgs;
-use crate::common::{write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
+use crate::common::{write_texts, CliError, CliResult, Files, RobotArgs, ToolArgs};
 use crate::table::Table;
 use serde_json::json;
 use std::path::PathBuf;
@@ -70,16 +70,8 @@ fn write_md_html(
 ) -> CliResult {
     let md = a.markdown.as_ref().map(|p| (p, markdown()));
     let html = a.html.as_ref().map(|p| (p, html()));
-    let outputs: Vec<Output> = md
-        .iter()
-        .chain(&html)
-        .map(|(p, t)| Output {
-            path: p,
-            bytes: t.as_bytes(),
-            in_place: false,
-        })
-        .collect();
-    write_all(&outputs)
+    let texts: Vec<_> = md.into_iter().chain(html).collect();
+    write_texts(&texts)
 }
 
 pub fn run(a: Args) -> CliResult {

@@ -170,11 +170,13 @@ fn user_covariance(
 /// The legs of a pass: all `relinearised`.
 const PASS_ROLES: Roles = ["relinearised"; 3];
 
-/// Re-linearises `fit` (see the module docs) over `candidates`; appends one
-/// `relinearised` leg per LM run to `legs`. Every pass follows the first fit's rules
+/// Re-linearises `fit` (see the module docs) over `candidates`, less `undetermined` (what
+/// the first fit's check found the data do not determine); appends one `relinearised`
+/// leg per LM run to `legs`. Every pass follows the first fit's rules
 /// at its folded point: the analysis chooses what is estimated, LM fits, the solution
 /// check (its weak rule at that pass's a-posteriori σ, unless `sigma_fixed`) fixes
 /// what the data do not determine there, and LM fits again without it.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn relinearise(
     data: &Data<'_>,
     cal: &Calibration,
