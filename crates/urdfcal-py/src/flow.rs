@@ -11,16 +11,15 @@ use nalgebra::Vector3;
 use pyo3::prelude::*;
 use std::sync::Arc;
 use urdfcal::calibrate::fingerprint::Fingerprints;
-use urdfcal::calibrate::frame::{check_frame, FrameCheck, NOISE_MULTIPLE, REGISTERED_FRACTION};
+use urdfcal::calibrate::frame::{base_frame_decision, check_frame, BaseFrameDecision, FrameCheck};
 use urdfcal::calibrate::report::CalibrationReport;
 use urdfcal::calibrate::verdict::Usability;
 use urdfcal::calibrate::{
-    calibrate as lib_calibrate, CalibrateOptions, Calibration as LibCalibration, Method,
+    calibrate as lib_calibrate, CalibrateOptions, Calibration as LibCalibration,
 };
 use urdfcal::data::{PoseSet, SweepSet};
 use urdfcal::model::patch::origin_edits;
 use urdfcal::model::Chain as LibChain;
-use urdfcal::params::Group;
 use urdfcal::urdf::write::patch;
 use urdfcal::urdf::Urdf;
 
@@ -44,32 +43,19 @@ fn measurement_frame(
     params_given: bool,
     chain: &LibChain,
 ) -> Vec<String> {
-    let what = format!(
-        "the measurements look like they are in another frame than the base link '{}': a rigid \
-         registration of the nominal model removes {:.1} % of the RMS error ({:.3} mm -> {:.3} mm; \
-         the rule: at most {:.0} % left, from at least {} times the noise)",
-        chain.base_link(),
-        f.removed_fraction() * 100.0,
-        f.rms_nominal_m * 1e3,
-        f.rms_registered_m * 1e3,
-        REGISTERED_FRACTION * 100.0,
-        NOISE_MULTIPLE
-    );
-    let groups = &mut opts.nonlinear.groups;
-    match opts.method {
-        Method::Lm | Method::Ekf if groups.contains(&Group::Base) => vec![],
-        Method::Lm | Method::Ekf if !params_given => {
-            groups.push(Group::Base);
-            vec![format!(
-                "note: {what}; estimating the base frame too (group 'base'): it goes into the report, not the URDF"
-            )]
-        }
-        Method::Lm | Method::Ekf => vec![format!(
+    let method = opts.method;
+    let (decision, what) = base_frame_decision(f, opts, params_given, chain);
+    match decision {
+        BaseFrameDecision::AlreadyEstimated => vec![],
+        BaseFrameDecision::Added => vec![format!(
+            "note: {what}; estimating the base frame too (group 'base'): it goes into the report, not the URDF"
+        )],
+        BaseFrameDecision::NotSelected => vec![format!(
             "warning: {what}; params has no 'base', so the URDF will absorb that frame (hint: add base to params)"
         )],
-        m => vec![format!(
+        BaseFrameDecision::CannotEstimate => vec![format!(
             "warning: {what}; '{}' cannot estimate a base frame (hint: use method='lm')",
-            m.as_str()
+            method.as_str()
         )],
     }
 }

@@ -8,7 +8,7 @@ use crate::table::Table;
 use std::path::PathBuf;
 use urdfcal::axis::PlaneMethod;
 use urdfcal::calibrate::fingerprint::Fingerprints;
-use urdfcal::calibrate::frame::{check_frame, FrameCheck, NOISE_MULTIPLE, REGISTERED_FRACTION};
+use urdfcal::calibrate::frame::{base_frame_decision, check_frame, BaseFrameDecision, FrameCheck};
 use urdfcal::calibrate::report::CalibrationReport;
 use urdfcal::calibrate::verdict::Usability;
 use urdfcal::calibrate::{
@@ -17,7 +17,7 @@ use urdfcal::calibrate::{
 use urdfcal::estimate::lm::Loss;
 use urdfcal::model::patch::origin_edits;
 use urdfcal::model::Chain;
-use urdfcal::params::{Group, Unit};
+use urdfcal::params::Unit;
 use urdfcal::urdf::write::patch;
 
 /// The parameter groups `lm` and `ekf` estimate without `--params`.
@@ -449,34 +449,22 @@ fn measurement_frame(
     params_given: bool,
     chain: &Chain,
 ) {
-    let what = format!(
-        "the measurements look like they are in another frame than the base link '{}': a rigid \
-         registration of the nominal model removes {:.1} % of the RMS error ({:.3} mm -> {:.3} mm; \
-         the rule: at most {:.0} % left, from at least {} times the noise)",
-        chain.base_link(),
-        f.removed_fraction() * 100.0,
-        f.rms_nominal_m * 1e3,
-        f.rms_registered_m * 1e3,
-        REGISTERED_FRACTION * 100.0,
-        NOISE_MULTIPLE
-    );
-    let groups = &mut opts.nonlinear.groups;
-    match method {
-        Method::Lm | Method::Ekf if groups.contains(&Group::Base) => {}
-        Method::Lm | Method::Ekf if !params_given => {
-            groups.push(Group::Base);
+    let (decision, what) = base_frame_decision(f, opts, params_given, chain);
+    match decision {
+        BaseFrameDecision::AlreadyEstimated => {}
+        BaseFrameDecision::Added => {
             eprintln!(
                 "note: {what}; estimating the base frame too (group 'base'): it goes into the \
                  report, not the URDF"
             );
         }
-        Method::Lm | Method::Ekf => {
+        BaseFrameDecision::NotSelected => {
             eprintln!(
                 "warning: {what}; --params has no 'base', so the URDF will absorb that frame"
             );
             eprintln!("hint: add base to --params");
         }
-        _ => {
+        BaseFrameDecision::CannotEstimate => {
             eprintln!(
                 "warning: {what}; '{}' cannot estimate a base frame",
                 method.as_str()

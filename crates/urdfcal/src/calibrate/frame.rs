@@ -22,10 +22,13 @@
 //!
 //! The registration starts the base frame of the fit only through the decision: the
 //! nonlinear fit estimates the base frame itself ([`crate::params::Group::Base`]).
+//! [`base_frame_decision`] is that decision (shared by the CLI and the Python bindings).
 
+use crate::calibrate::{CalibrateOptions, Method};
 use crate::data::PoseSet;
 use crate::linalg::svd;
 use crate::model::{Chain, Params};
+use crate::params::Group;
 use nalgebra::{DMatrix, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -148,4 +151,56 @@ pub fn check_frame(
         rotation_vector: t.rotation.scaled_axis().into(),
         another_frame,
     })
+}
+
+/// What [`base_frame_decision`] did about measurements in another frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BaseFrameDecision {
+    /// The method estimates the base frame already (group `base` is selected).
+    AlreadyEstimated,
+    /// The group `base` was added: the fit estimates the base frame (it goes into the
+    /// report, not the URDF).
+    Added,
+    /// The parameters were given without `base`: the URDF absorbs that frame.
+    NotSelected,
+    /// The method cannot estimate a base frame (only `lm` and `ekf` can).
+    CannotEstimate,
+}
+
+/// The decision for measurements that look like another frame (`f.another_frame`),
+/// with the sentence that says why: `lm` and `ekf` estimate the base frame (group
+/// [`Group::Base`] is added to `opts.nonlinear.groups` unless the parameters were
+/// given, `params_given`); the other methods cannot. The sentence names the base link
+/// of `chain` and the figures of `f` against the rule's [`REGISTERED_FRACTION`] and
+/// [`NOISE_MULTIPLE`]; the caller words what follows it.
+pub fn base_frame_decision(
+    f: &FrameCheck,
+    opts: &mut CalibrateOptions,
+    params_given: bool,
+    chain: &Chain,
+) -> (BaseFrameDecision, String) {
+    let what = format!(
+        "the measurements look like they are in another frame than the base link '{}': a rigid \
+         registration of the nominal model removes {:.1} % of the RMS error ({:.3} mm -> {:.3} mm; \
+         the rule: at most {:.0} % left, from at least {} times the noise)",
+        chain.base_link(),
+        f.removed_fraction() * 100.0,
+        f.rms_nominal_m * 1e3,
+        f.rms_registered_m * 1e3,
+        REGISTERED_FRACTION * 100.0,
+        NOISE_MULTIPLE
+    );
+    let groups = &mut opts.nonlinear.groups;
+    let decision = match opts.method {
+        Method::Lm | Method::Ekf if groups.contains(&Group::Base) => {
+            BaseFrameDecision::AlreadyEstimated
+        }
+        Method::Lm | Method::Ekf if !params_given => {
+            groups.push(Group::Base);
+            BaseFrameDecision::Added
+        }
+        Method::Lm | Method::Ekf => BaseFrameDecision::NotSelected,
+        _ => BaseFrameDecision::CannotEstimate,
+    };
+    (decision, what)
 }
