@@ -114,12 +114,48 @@ pub fn sample_sweeps(
     opts: &SimOptions,
 ) -> Result<SweepSet, SimError> {
     let mut r = rng(opts.seed, 3);
-    let ranges = joint_ranges(chain);
     let dof = chain.dof();
     let mut frames: Vec<Isometry3<f64>> = Vec::new();
     let mut sweeps = Vec::new();
-    let half = 0.5 * (opts.sweep_points.saturating_sub(1)) as f64 * opts.sweep_step_rad;
     let mut line = 2;
+    for st in sweep_starts(chain, opts)? {
+        let (j, mut q) = (st.joint, st.rest);
+        let mut s = empty_sweep(&chain.joints[j].name, opts.sweep_points, dof);
+        for k in 0..opts.sweep_points {
+            q[j] = st.first + k as f64 * opts.sweep_step_rad;
+            truth.world_from_links(&q, &mut frames);
+            let p = frames[st.child] * st.reflector
+                + gauss3(&mut r, opts.tracker_noise_m)
+                + gauss3(&mut r, opts.flex_noise_m);
+            push_point(&mut s, &q, j, p, &mut line);
+        }
+        sweeps.push(s);
+    }
+    Ok(sweep_set(chain, sweeps))
+}
+
+/// Where the sweep of one revolute joint starts (see [`sweep_starts`]).
+pub(super) struct SweepStart {
+    /// The joint's index in the chain.
+    pub joint: usize,
+    /// Its first angle (rad): the sweep is centred on 0 as far as the range allows.
+    pub first: f64,
+    /// The joint's child link (index into the link frames).
+    pub child: usize,
+    /// The reflector in the child frame ([`reflector`]).
+    pub reflector: Point3<f64>,
+    /// The other joints' values: 0 clamped into each range.
+    pub rest: Vec<f64>,
+}
+
+/// The sweeps of every revolute joint (prismatic joints are skipped: a line defines no
+/// plane) in chain order: `opts.sweep_points` angles `opts.sweep_step_rad` apart,
+/// centred on 0 within the joint's range; an error names a joint whose range is
+/// shorter than that.
+pub(super) fn sweep_starts(chain: &Chain, opts: &SimOptions) -> Result<Vec<SweepStart>, SimError> {
+    let ranges = joint_ranges(chain);
+    let half = 0.5 * (opts.sweep_points.saturating_sub(1)) as f64 * opts.sweep_step_rad;
+    let mut out = Vec::new();
     for (j, cj) in chain.joints.iter().enumerate() {
         if cj.motion != Motion::Revolute {
             continue;
@@ -132,21 +168,15 @@ pub fn sample_sweeps(
             )));
         }
         let centre = 0f64.clamp(lo + half, hi - half);
-        let child = chain.child_link(j);
-        let reflector = reflector(&cj.axis.into_inner(), opts.reflector_radius_m);
-        let mut q: Vec<f64> = ranges.iter().map(|&(lo, hi)| 0f64.clamp(lo, hi)).collect();
-        let mut s = empty_sweep(&cj.name, opts.sweep_points, dof);
-        for k in 0..opts.sweep_points {
-            q[j] = centre - half + k as f64 * opts.sweep_step_rad;
-            truth.world_from_links(&q, &mut frames);
-            let p = frames[child] * reflector
-                + gauss3(&mut r, opts.tracker_noise_m)
-                + gauss3(&mut r, opts.flex_noise_m);
-            push_point(&mut s, &q, j, p, &mut line);
-        }
-        sweeps.push(s);
+        out.push(SweepStart {
+            joint: j,
+            first: centre - half,
+            child: chain.child_link(j),
+            reflector: reflector(&cj.axis.into_inner(), opts.reflector_radius_m),
+            rest: ranges.iter().map(|&(lo, hi)| 0f64.clamp(lo, hi)).collect(),
+        });
     }
-    Ok(sweep_set(chain, sweeps))
+    Ok(out)
 }
 
 /// The reflector of a sweep: `radius` off the joint's `axis` (and 50 mm along it), in

@@ -39,10 +39,12 @@
 //! jitter, tracker noise on poses), so switching one effect off leaves the numbers of
 //! the others unchanged.
 
-use super::sample::{empty_sweep, joint_ranges, push_point, reflector, sweep_set, uniform_joints};
+use super::sample::{
+    empty_sweep, joint_ranges, push_point, sweep_set, sweep_starts, uniform_joints,
+};
 use super::{paper, SimError, SimOptions, SimRobot, Simulation};
 use crate::data::{PoseSet, SweepSet};
-use crate::model::{Chain, MassModel, Motion};
+use crate::model::{Chain, MassModel};
 use crate::urdf::write::{patch, OriginEdit};
 use crate::urdf::Urdf;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
@@ -551,37 +553,22 @@ fn twin_sweeps(
     base_from_world: &Isometry3<f64>,
 ) -> Result<SweepSet, SimError> {
     let mut r = rng(opts.seed, 3);
-    let ranges = joint_ranges(chain);
     let dof = chain.dof();
     let mut frames: Vec<Isometry3<f64>> = Vec::new();
     let mut sweeps = Vec::new();
-    let half = 0.5 * (opts.sweep_points.saturating_sub(1)) as f64 * opts.sweep_step_rad;
     let mut line = 2;
     let (mut rec, mut link) = (Vec::with_capacity(dof), Vec::with_capacity(dof));
-    for (j, cj) in chain.joints.iter().enumerate() {
-        if cj.motion != Motion::Revolute {
-            continue;
-        }
-        let (lo, hi) = ranges[j];
-        if hi - lo < 2.0 * half {
-            return Err(SimError::Invalid(format!(
-                "joint '{}': its range [{lo}, {hi}] is shorter than the sweep",
-                cj.name
-            )));
-        }
-        let centre = 0f64.clamp(lo + half, hi - half);
-        let child = chain.child_link(j);
-        let reflector = reflector(&cj.axis.into_inner(), opts.reflector_radius_m);
-        let mut q_m: Vec<f64> = ranges.iter().map(|&(lo, hi)| 0f64.clamp(lo, hi)).collect();
+    for st in sweep_starts(chain, opts)? {
+        let (j, mut q_m) = (st.joint, st.rest);
         // Approach the first point from below, as the sweep then continues.
-        q_m[j] = centre - half - opts.sweep_step_rad;
+        q_m[j] = st.first - opts.sweep_step_rad;
         arm.visit(&q_m, &mut rec, &mut link);
-        let mut s = empty_sweep(&cj.name, opts.sweep_points, dof);
+        let mut s = empty_sweep(&chain.joints[j].name, opts.sweep_points, dof);
         for k in 0..opts.sweep_points {
-            q_m[j] = centre - half + k as f64 * opts.sweep_step_rad;
+            q_m[j] = st.first + k as f64 * opts.sweep_step_rad;
             arm.visit(&q_m, &mut rec, &mut link);
             truth.world_from_links(&link, &mut frames);
-            let p = frames[child] * reflector;
+            let p = frames[st.child] * st.reflector;
             let sigma = twin.tracker_sigma(&(base_from_world * p).coords);
             let v = Vector3::new(gauss(&mut r), gauss(&mut r), gauss(&mut r));
             let p = if twin.has(Effect::TrackerNoise) {
