@@ -220,13 +220,17 @@ pub fn parse_tool(s: &str) -> Result<[f64; 3], String> {
 }
 
 pub fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
+    parse_numbers(s, "three numbers")
+}
+
+/// `N` finite numbers separated by commas; `what` says which in the error
+/// (`"three numbers"`: "expected three numbers separated by commas, got '…'").
+pub fn parse_numbers<const N: usize>(s: &str, what: &str) -> Result<[f64; N], String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if parts.len() != 3 {
-        return Err(format!(
-            "expected three numbers separated by commas, got '{s}'"
-        ));
+    if parts.len() != N {
+        return Err(format!("expected {what} separated by commas, got '{s}'"));
     }
-    let mut v = [0.0; 3];
+    let mut v = [0.0; N];
     for (k, p) in parts.iter().enumerate() {
         v[k] = p
             .parse::<f64>()

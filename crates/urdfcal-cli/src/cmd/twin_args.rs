@@ -34,20 +34,7 @@ pub struct TwinArgs {
 
 /// Six finite numbers separated by commas.
 fn parse_frame(s: &str) -> Result<[f64; 6], String> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if parts.len() != 6 {
-        return Err(format!(
-            "expected six numbers X,Y,Z,R,P,Y (metres, radians) separated by commas, got '{s}'"
-        ));
-    }
-    let mut v = [0.0; 6];
-    for (k, p) in parts.iter().enumerate() {
-        v[k] = p
-            .parse::<f64>()
-            .ok()
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| format!("'{p}' is not a finite number"))?;
-    }
+    let v: [f64; 6] = crate::common::parse_numbers(s, "six numbers X,Y,Z,R,P,Y (metres, radians)")?;
     if let Some(x) = v[..3].iter().find(|x| x.abs() > crate::checks::MAX_COORD_M) {
         return Err(format!(
             "position {x} m is beyond the plausibility limit of {} m",
