@@ -74,6 +74,18 @@ fn write_md_html(
     write_texts(&texts)
 }
 
+/// `--urdf` is read, `--html` and `--markdown` are written: no overlap, and the report
+/// folders are usable (the simulation and the twin study both).
+fn check_files(a: &Args) -> CliResult {
+    Files::new()
+        .input("--urdf", a.robot.urdf.as_deref())
+        .output("--html", a.html.as_deref())
+        .output("--markdown", a.markdown.as_deref())
+        .check()?;
+    crate::cmd::demo_html::check_folder("--html", a.html.as_deref())?;
+    crate::cmd::demo_html::check_folder("--markdown", a.markdown.as_deref())
+}
+
 pub fn run(a: Args) -> CliResult {
     let default = if a.effects_table { 3 } else { 100 };
     let trials = a.trials.unwrap_or(default);
@@ -90,13 +102,7 @@ pub fn run(a: Args) -> CliResult {
         ));
     }
     let trials_n = trials;
-    Files::new()
-        .input("--urdf", a.robot.urdf.as_deref())
-        .output("--html", a.html.as_deref())
-        .output("--markdown", a.markdown.as_deref())
-        .check()?;
-    crate::cmd::demo_html::check_folder("--html", a.html.as_deref())?;
-    crate::cmd::demo_html::check_folder("--markdown", a.markdown.as_deref())?;
+    check_files(&a)?;
     let opts = a.sim.options()?;
     let sigma = opts.noise_m;
     let methods = all_methods(sigma);

@@ -2,7 +2,7 @@
 //! ([`urdfcal::calibrate::twin_study`]), and `--effects-table`.
 
 use super::{all_failed, render_with_floor, Args, Row};
-use crate::common::{CliError, CliResult, Files};
+use crate::common::{CliError, CliResult};
 use crate::table::Table;
 use serde_json::json;
 use urdfcal::calibrate::study::{median_band, Trial};
@@ -38,13 +38,7 @@ pub fn run(a: &Args, n: usize) -> CliResult {
             }
         }
     }
-    Files::new()
-        .input("--urdf", a.robot.urdf.as_deref())
-        .output("--html", a.html.as_deref())
-        .output("--markdown", a.markdown.as_deref())
-        .check()?;
-    crate::cmd::demo_html::check_folder("--html", a.html.as_deref())?;
-    crate::cmd::demo_html::check_folder("--markdown", a.markdown.as_deref())?;
+    super::check_files(a)?;
     let opts = a.sim.options()?;
     let twin = a.sim.twin.twin_options()?;
     // The twin's robot is the same for every seed (refuses --urdf, --tip, --tool).
