@@ -1,21 +1,13 @@
 //! `urdfcal fk`: forward kinematics of joint vectors from a CSV file.
 
-use crate::common::{write_or_stdout, CliResult, Files, RobotArgs, ToolArgs};
-use crate::input::{read_joints, InputArgs};
+use crate::common::{write_or_stdout, CliResult, Files};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
-    robot: RobotArgs,
-    #[command(flatten)]
-    tool: ToolArgs,
-    /// CSV with a header naming the chain's joints (radians; any column order).
-    #[arg(long, value_name = "Q.csv")]
-    joints: PathBuf,
-    #[command(flatten)]
-    input: InputArgs,
+    q: crate::cmd::joints_args::JointsArgs,
     /// Output CSV (default: standard output): x,y,z (metres, tool point in the base
     /// frame), qx,qy,qz,qw (tip frame orientation, w >= 0); with named tool points
     /// (`--tool A=X,Y,Z --tool B=X,Y,Z`) x_A,y_A,z_A,x_B,... instead of x,y,z.
@@ -27,24 +19,27 @@ pub struct Args {
 
 pub fn run(a: Args) -> CliResult {
     Files::new()
-        .input("--urdf", a.robot.urdf.as_deref())
-        .input("--joints", Some(&a.joints))
+        .input("--urdf", a.q.robot.urdf.as_deref())
+        .input("--joints", Some(&a.q.joints))
         .input("--compliance", a.compliance.compliance.as_deref())
         .output("--out", a.out.as_deref())
         .check()?;
-    let r = a.robot.load()?;
-    let read = a.input.options(Some(&r.chain))?;
-    let set = read_joints(&a.joints, "--joints", &r.chain, &read)?;
+    let (r, set) = a.q.load()?;
     // Named tool points (`--tool A=X,Y,Z --tool B=...`, several targets): the columns
     // x_A,y_A,z_A,x_B,... instead of x,y,z, in the order given.
-    let names: Vec<String> = a.tool.tool.iter().filter_map(|t| t.name.clone()).collect();
+    let names: Vec<String> =
+        a.q.tool
+            .tool
+            .iter()
+            .filter_map(|t| t.name.clone())
+            .collect();
     let (chain, mut params) = if names.is_empty() {
         let c = r.chain.clone();
-        let p = c.nominal_params(a.tool.single()?);
+        let p = c.nominal_params(a.q.tool.single()?);
         (c, p)
     } else {
         let c = r.chain.with_targets(&names);
-        let p = c.nominal_params_targets(&a.tool.for_targets(&names)?);
+        let p = c.nominal_params_targets(&a.q.tool.for_targets(&names)?);
         (c, p)
     };
     // With --compliance: the joint vectors as the joints stand under gravity.

@@ -13,6 +13,7 @@ pub mod export;
 pub mod fk;
 pub mod import;
 pub mod info;
+pub mod joints_args;
 pub mod model_print;
 pub mod params;
 pub mod plan;

@@ -1,8 +1,7 @@
 //! `urdfcal torques`: gravity torques (generalized gravity) of joint vectors from a CSV
 //! file, from the URDF's `<inertial>` masses.
 
-use crate::common::{write_or_stdout, CliError, CliResult, Files, RobotArgs, ToolArgs};
-use crate::input::{read_joints, InputArgs};
+use crate::common::{write_or_stdout, CliError, CliResult, Files};
 use nalgebra::Vector3;
 use std::path::PathBuf;
 use urdfcal::model::gravity::{MassModel, Payload};
@@ -14,14 +13,7 @@ const MAX_LISTED: usize = 12;
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
-    robot: RobotArgs,
-    #[command(flatten)]
-    tool: ToolArgs,
-    /// CSV with a header naming the chain's joints (radians; any column order).
-    #[arg(long, value_name = "Q.csv")]
-    joints: PathBuf,
-    #[command(flatten)]
-    input: InputArgs,
+    q: crate::cmd::joints_args::JointsArgs,
     /// Gravity in the base link frame, m/s².
     #[arg(long, value_name = "X,Y,Z", default_value = "0,0,-9.81",
           value_parser = crate::common::parse_vec3, allow_hyphen_values = true)]
@@ -70,13 +62,11 @@ fn listed(names: &[String]) -> String {
 
 pub fn run(a: Args) -> CliResult {
     Files::new()
-        .input("--urdf", a.robot.urdf.as_deref())
-        .input("--joints", Some(&a.joints))
+        .input("--urdf", a.q.robot.urdf.as_deref())
+        .input("--joints", Some(&a.q.joints))
         .output("--out", a.out.as_deref())
         .check()?;
-    let r = a.robot.load()?;
-    let read = a.input.options(Some(&r.chain))?;
-    let set = read_joints(&a.joints, "--joints", &r.chain, &read)?;
+    let (r, set) = a.q.load()?;
     let model = MassModel::new(&r.urdf, &r.chain).map_err(|e| CliError::input(e.to_string()))?;
     let file = &r.urdf.file_name;
     if !model.massless_links().is_empty() {
@@ -109,7 +99,7 @@ pub fn run(a: Args) -> CliResult {
         mass,
         point: point.map(Vector3::from),
     });
-    let params = r.chain.nominal_params(a.tool.single()?);
+    let params = r.chain.nominal_params(a.q.tool.single()?);
     let mut g = model
         .at(
             &r.chain,
