@@ -6,15 +6,16 @@ use serde_json::json;
 use urdfcal::params::Registry;
 use urdfcal::urdf::Urdf;
 
+// The flags of `info`, and of `params` (the same).
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
-    robot: RobotArgs,
+    pub(crate) robot: RobotArgs,
     #[command(flatten)]
-    tool: ToolArgs,
+    pub(crate) tool: ToolArgs,
     /// Print JSON instead of tables.
     #[arg(long)]
-    json: bool,
+    pub(crate) json: bool,
 }
 
 pub fn run(a: Args) -> CliResult {

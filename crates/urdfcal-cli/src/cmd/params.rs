@@ -1,21 +1,13 @@
 //! `urdfcal params`: the paper's parameter extraction for any serial chain.
 
-use crate::common::{CliResult, RobotArgs, ToolArgs};
+use crate::common::CliResult;
 use crate::table::Table;
 use serde_json::json;
 use urdfcal::params::scheme::{axis_name, paper_scheme};
 use urdfcal::params::Registry;
 
-#[derive(clap::Args)]
-pub struct Args {
-    #[command(flatten)]
-    robot: RobotArgs,
-    #[command(flatten)]
-    tool: ToolArgs,
-    /// Print JSON instead of tables.
-    #[arg(long)]
-    json: bool,
-}
+/// The same flags as `info`: the arm, its tool point and `--json`.
+pub use crate::cmd::info::Args;
 
 pub fn run(a: Args) -> CliResult {
     let r = a.robot.load()?;
