@@ -86,6 +86,21 @@ fn check_files(a: &Args) -> CliResult {
     crate::cmd::demo_html::check_folder("--markdown", a.markdown.as_deref())
 }
 
+/// The JSON `rows` of a study (the simulation study and the twin study): per row
+/// `name`, the medians and 5/95 % quantiles of the mean errors, `failed`.
+fn rows_json(rows: &[urdfcal::calibrate::study_rows::StudyRow]) -> Vec<serde_json::Value> {
+    rows.iter()
+        .map(|r| {
+            json!({
+                "name": r.name,
+                "vs_measured_mean_m": {"median": r.meas.0, "p5": r.meas.1, "p95": r.meas.2},
+                "vs_truth_mean_m": {"median": r.truth.0, "p5": r.truth.1, "p95": r.truth.2},
+                "failed": r.failed,
+            })
+        })
+        .collect()
+}
+
 pub fn run(a: Args) -> CliResult {
     let default = if a.effects_table { 3 } else { 100 };
     let trials = a.trials.unwrap_or(default);
@@ -135,17 +150,18 @@ pub fn run(a: Args) -> CliResult {
         "--n-identify",
     )?;
     let rows = urdfcal::calibrate::study_rows::study_rows(&trials);
+    // The pages' subtitle, and the first line of the printed table.
+    let subtitle = format!(
+        "{} trials of scenario {} (seeds {}..{}), {} + {} poses, noise {} mm per axis",
+        trials_n,
+        a.sim.scenario,
+        a.sim.seed,
+        a.sim.seed + trials_n as u64 - 1,
+        opts.n_identify,
+        opts.n_validate,
+        a.sim.noise_mm
+    );
     if a.html.is_some() || a.markdown.is_some() {
-        let subtitle = format!(
-            "{} trials of scenario {} (seeds {}..{}), {} + {} poses, noise {} mm per axis",
-            trials_n,
-            a.sim.scenario,
-            a.sim.seed,
-            a.sim.seed + trials_n as u64 - 1,
-            opts.n_identify,
-            opts.n_validate,
-            a.sim.noise_mm
-        );
         let floor = noise_floor_mean(sigma);
         write_pages(&a, &trials, "urdfcal Monte Carlo study", &subtitle, floor)?;
     }
@@ -156,26 +172,12 @@ pub fn run(a: Args) -> CliResult {
             "seed": a.sim.seed,
             "noise_m": sigma,
             "noise_floor_mean_m": noise_floor_mean(sigma),
-            "rows": rows.iter().map(|r| json!({
-                "name": r.name,
-                "vs_measured_mean_m": {"median": r.meas.0, "p5": r.meas.1, "p95": r.meas.2},
-                "vs_truth_mean_m": {"median": r.truth.0, "p5": r.truth.1, "p95": r.truth.2},
-                "failed": r.failed,
-            })).collect::<Vec<_>>(),
+            "rows": rows_json(&rows),
         });
         println!("{}", serde_json::to_string_pretty(&out).expect("json"));
         return Ok(());
     }
-    println!(
-        "{} trials of scenario {} (seeds {}..{}), {} + {} poses, noise {} mm per axis",
-        trials_n,
-        a.sim.scenario,
-        a.sim.seed,
-        a.sim.seed + trials_n as u64 - 1,
-        opts.n_identify,
-        opts.n_validate,
-        a.sim.noise_mm
-    );
+    println!("{subtitle}");
     if a.sim.scenario == ScenarioKind::Random {
         println!(
             "random truth: σ = {} mm on translations and the tool, {} mrad on orientations",

@@ -101,12 +101,7 @@ pub fn run(a: &Args, n: usize) -> CliResult {
             "seed": a.sim.seed,
             "noise_m": serde_json::Value::Null,
             "noise_floor_mean_m": floor,
-            "rows": rows.iter().map(|r| json!({
-                "name": r.name,
-                "vs_measured_mean_m": {"median": r.meas.0, "p5": r.meas.1, "p95": r.meas.2},
-                "vs_truth_mean_m": {"median": r.truth.0, "p5": r.truth.1, "p95": r.truth.2},
-                "failed": r.failed,
-            })).collect::<Vec<_>>(),
+            "rows": super::rows_json(&rows),
             "twin": {
                 "effects": effects,
                 "sigma_m": trials.first().map(|t| t.sigma_m),
