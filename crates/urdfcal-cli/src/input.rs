@@ -137,6 +137,18 @@ fn warn_limits(r: &urdfcal::data::JointRangeReport) {
     }
 }
 
+/// What every poses or joints file gets once read: the note of its ignored columns, the
+/// check of its joint values and the joint-limits warning.
+fn checked(p: PoseSet, flag: &str, chain: &Chain) -> CliResult<PoseSet> {
+    note_ignored(p.file(), p.ignored_columns());
+    crate::checks::joint_values(&p, flag)?;
+    warn_limits(
+        &p.check_limits(chain)
+            .map_err(|e| at_flag(flag, data_error(e)))?,
+    );
+    Ok(p)
+}
+
 /// Reads a poses file (with positions) through the mapping; notes the ignored columns
 /// and warns about joint values beyond the URDF limits.
 pub fn read_poses(
@@ -148,13 +160,7 @@ pub fn read_poses(
     let names = chain.joint_names();
     let p =
         PoseSet::from_path_with(path, &names, opts).map_err(|e| at_flag(flag, data_error(e)))?;
-    note_ignored(p.file(), p.ignored_columns());
-    crate::checks::joint_values(&p, flag)?;
-    warn_limits(
-        &p.check_limits(chain)
-            .map_err(|e| at_flag(flag, data_error(e)))?,
-    );
-    Ok(p)
+    checked(p, flag, chain)
 }
 
 /// Reads the joint values of a file (for `fk`) through the mapping.
@@ -167,13 +173,7 @@ pub fn read_joints(
     let names = chain.joint_names();
     let p = PoseSet::joints_from_path_with(path, &names, opts)
         .map_err(|e| at_flag(flag, data_error(e)))?;
-    note_ignored(p.file(), p.ignored_columns());
-    crate::checks::joint_values(&p, flag)?;
-    warn_limits(
-        &p.check_limits(chain)
-            .map_err(|e| at_flag(flag, data_error(e)))?,
-    );
-    Ok(p)
+    checked(p, flag, chain)
 }
 
 /// Reads a sweeps file through the mapping (with the chain's joints when known).
