@@ -82,17 +82,7 @@ pub fn sample_poses_within(
 ) -> PoseSet {
     let mut r = rng(seed, stream);
     let dof = chain.dof();
-    let mut set = PoseSet {
-        file: file.to_string(),
-        joint_names: chain.joint_names().iter().map(|s| s.to_string()).collect(),
-        q: Vec::with_capacity(n * dof),
-        measured: Vec::with_capacity(n),
-        sigma: (sigma > 0.0).then(|| vec![sigma; n]),
-        truth: Some(Vec::with_capacity(n)),
-        lines: (2..n + 2).collect(),
-        ignored_columns: vec![],
-        extra: Default::default(),
-    };
+    let mut set = empty_poses(chain, file, n, (sigma > 0.0).then(|| vec![sigma; n]));
     let mut q = Vec::with_capacity(dof);
     for _ in 0..n {
         uniform_joints(ranges, &mut r, &mut q);
@@ -132,6 +122,22 @@ pub fn sample_sweeps(
         sweeps.push(s);
     }
     Ok(sweep_set(chain, sweeps))
+}
+
+/// An empty simulated poses set of `file` with room for `n` poses of `chain`'s joints
+/// (with the truth; lines 2, 3, ...) and the given σ column.
+pub(super) fn empty_poses(chain: &Chain, file: &str, n: usize, sigma: Option<Vec<f64>>) -> PoseSet {
+    PoseSet {
+        file: file.to_string(),
+        joint_names: chain.joint_names().iter().map(|s| s.to_string()).collect(),
+        q: Vec::with_capacity(n * chain.dof()),
+        measured: Vec::with_capacity(n),
+        sigma,
+        truth: Some(Vec::with_capacity(n)),
+        lines: (2..n + 2).collect(),
+        ignored_columns: vec![],
+        extra: Default::default(),
+    }
 }
 
 /// Where the sweep of one revolute joint starts (see [`sweep_starts`]).

@@ -40,7 +40,7 @@
 //! the others unchanged.
 
 use super::sample::{
-    empty_sweep, joint_ranges, push_point, sweep_set, sweep_starts, uniform_joints,
+    empty_poses, empty_sweep, joint_ranges, push_point, sweep_set, sweep_starts, uniform_joints,
 };
 use super::{paper, SimError, SimOptions, SimRobot, Simulation};
 use crate::data::{PoseSet, SweepSet};
@@ -471,17 +471,12 @@ pub fn simulate_twin(
     let ranges = joint_ranges(chain);
     let mut poses = |stream: u64, n: usize, file: &str| -> PoseSet {
         let mut draw = rng(opts.seed, stream);
-        let mut set = PoseSet {
-            file: file.to_string(),
-            joint_names: chain.joint_names().iter().map(|s| s.to_string()).collect(),
-            q: Vec::with_capacity(n * dof),
-            measured: Vec::with_capacity(n),
-            sigma: twin.has(Effect::TrackerNoise).then(Vec::new),
-            truth: Some(Vec::with_capacity(n)),
-            lines: (2..n + 2).collect(),
-            ignored_columns: vec![],
-            extra: Default::default(),
-        };
+        let mut set = empty_poses(
+            chain,
+            file,
+            n,
+            twin.has(Effect::TrackerNoise).then(Vec::new),
+        );
         let mut q_m = Vec::with_capacity(dof);
         for _ in 0..n {
             uniform_joints(&ranges, &mut draw, &mut q_m);
