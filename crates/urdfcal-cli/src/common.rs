@@ -141,16 +141,21 @@ impl From<urdfcal::data::DataError> for CliError {
 
 pub type CliResult<T = ()> = Result<T, CliError>;
 
+/// `bytes` to the file `path`, atomically ([`write_all`] of one new output).
+pub fn write_one(path: &Path, bytes: &[u8]) -> CliResult {
+    write_all(&[Output {
+        path,
+        bytes,
+        in_place: false,
+    }])
+}
+
 /// `bytes` to `out` (atomically, as [`write_all`]) or, without `--out`, to standard
 /// output; a standard output that cannot be written (a full disk; a closed pipe is
 /// handled by SIGPIPE) is an input error, not a bug of urdfcal.
 pub fn write_or_stdout(out: Option<&Path>, bytes: &[u8]) -> CliResult {
     match out {
-        Some(path) => write_all(&[Output {
-            path,
-            bytes,
-            in_place: false,
-        }]),
+        Some(path) => write_one(path, bytes),
         None => {
             use std::io::Write;
             let mut o = std::io::stdout().lock();

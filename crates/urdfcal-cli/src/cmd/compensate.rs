@@ -1,7 +1,7 @@
 //! `urdfcal compensate`: the joint commands that make the calibrated arm reach the
 //! targets (`urdfcal::compensate`), written as a commands CSV.
 
-use crate::common::{note_ignored, write_all, CliError, CliResult, Files, Output};
+use crate::common::{note_ignored, write_one, CliError, CliResult, Files};
 use crate::input::{at_flag, data_error, InputArgs};
 use crate::table::Table;
 use serde_json::json;
@@ -158,11 +158,7 @@ pub fn run(a: Args) -> CliResult {
     let write = a.out.as_ref().filter(|_| refused.is_empty() || a.force);
     if let Some(out) = write {
         let bytes = commands_csv(&names, &targets, &results)?;
-        write_all(&[Output {
-            path: out,
-            bytes: &bytes,
-            in_place: false,
-        }])?;
+        write_one(out, &bytes)?;
     }
     if a.json {
         println!(

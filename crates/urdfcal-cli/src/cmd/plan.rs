@@ -1,7 +1,7 @@
 //! `urdfcal plan`: the joint vectors to measure (D-optimal or O4 over random
 //! candidates), or with `--sweeps` the axis method's schedule.
 
-use crate::common::{choices, write_all, CliError, CliResult, Files, Output, RobotArgs, ToolArgs};
+use crate::common::{choices, write_one, CliError, CliResult, Files, RobotArgs, ToolArgs};
 use std::path::PathBuf;
 use urdfcal::calibrate::{CalibrateOptions, Method};
 use urdfcal::plan::{
@@ -207,9 +207,5 @@ pub fn run(a: Args) -> CliResult {
         }
         write_joints(&mut bytes, &p.poses).map_err(anyhow::Error::from)?;
     }
-    write_all(&[Output {
-        path: &a.out,
-        bytes: &bytes,
-        in_place: false,
-    }])
+    write_one(&a.out, &bytes)
 }

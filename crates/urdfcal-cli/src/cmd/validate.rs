@@ -1,6 +1,6 @@
 //! `urdfcal validate`: position errors of a (calibrated) model on measured poses.
 
-use crate::common::{write_all, CliError, CliResult, Files, Output, Robot};
+use crate::common::{write_one, CliError, CliResult, Files, Robot};
 use crate::input::{read_poses, InputArgs};
 use crate::table::Table;
 use nalgebra::Vector3;
@@ -124,11 +124,7 @@ pub fn run(a: Args) -> CliResult {
             w.write_record(&rec).map_err(anyhow::Error::from)?;
         }
         let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
-        write_all(&[Output {
-            path: out,
-            bytes: &bytes,
-            in_place: false,
-        }])?;
+        write_one(out, &bytes)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&sum).expect("json"));
