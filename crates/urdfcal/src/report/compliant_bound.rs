@@ -4,7 +4,6 @@
 //! validation poses.
 
 use super::information::{Bound, Information, BOUND_RANK_TOL};
-use super::stats::expected_norm;
 use crate::data::PoseSet;
 use crate::model::{Chain, ComplianceModel, Params};
 use nalgebra::{DMatrix, Matrix3, Matrix3xX};
@@ -44,18 +43,9 @@ pub fn compliant_estimation_bound(
         info.gemm_tr(1.0, &js, &js, 1.0);
     }
     let cov = Information::new(info).covariance(BOUND_RANK_TOL);
-    let (mut t, mut m) = (0.0, 0.0);
-    for i in 0..validate.len() {
+    Some(Bound::over_poses(validate, sigma_m, |i| {
         select(validate.joints(i), 1.0, &mut js);
         let sv = &js * &cov.matrix * js.transpose();
-        let sv = Matrix3::from_fn(|r, c| sv[(r, c)]);
-        let s = validate.sigma_of(i, sigma_m);
-        t += expected_norm(&sv);
-        m += expected_norm(&(sv + Matrix3::identity() * s * s));
-    }
-    let k = validate.len().max(1) as f64;
-    Some(Bound {
-        vs_truth_mean_m: t / k,
-        vs_measured_mean_m: m / k,
-    })
+        Matrix3::from_fn(|r, c| sv[(r, c)])
+    }))
 }

@@ -20,7 +20,7 @@
 //! ([`super::expected_norm`]). With `v = 0` and no compliance it equals
 //! [`super::estimation_bound`].
 
-use super::{expected_norm, Bound, Information, BOUND_RANK_TOL};
+use super::{Bound, Information, BOUND_RANK_TOL};
 use crate::data::PoseSet;
 use crate::model::{Chain, Params};
 use nalgebra::{DMatrix, Matrix3, Matrix3xX};
@@ -111,19 +111,10 @@ pub fn full_model_bound(
         info += a.transpose() * inv * &a;
     }
     let c = Information::new(info).covariance(BOUND_RANK_TOL).matrix;
-    let (mut t, mut m) = (0.0, 0.0);
-    for i in 0..validate.len() {
+    Some(Bound::over_poses(validate, sigma_m, |i| {
         let q = validate.joints(i);
         let (a, jq) = jacobians(&kin, layout, kept, side, torques, q, &mut full, &mut g);
         let p = &a * &c * a.transpose();
-        let sv = Matrix3::from_fn(|r, k| p[(r, k)]) + joint_cov(&jq, side.variance);
-        let s = validate.sigma_of(i, sigma_m);
-        t += expected_norm(&sv);
-        m += expected_norm(&(sv + Matrix3::identity() * s * s));
-    }
-    let k = validate.len().max(1) as f64;
-    Some(Bound {
-        vs_truth_mean_m: t / k,
-        vs_measured_mean_m: m / k,
-    })
+        Matrix3::from_fn(|r, k| p[(r, k)]) + joint_cov(&jq, side.variance)
+    }))
 }

@@ -38,6 +38,31 @@ pub struct Bound {
     pub vs_measured_mean_m: f64,
 }
 
+impl Bound {
+    /// The means over the poses of `validate` of `E‖e‖` ([`expected_norm`]) with the
+    /// predicted position covariance `sv(i)` of pose `i` (against the truth) and with
+    /// `sv(i) + σ_i² I` (against the measurements; σ per pose: the file's, else
+    /// `sigma_m`). Both 0 without poses.
+    pub(crate) fn over_poses(
+        validate: &PoseSet,
+        sigma_m: f64,
+        mut sv: impl FnMut(usize) -> Matrix3<f64>,
+    ) -> Bound {
+        let (mut t, mut m) = (0.0, 0.0);
+        for i in 0..validate.len() {
+            let sv = sv(i);
+            let s = validate.sigma_of(i, sigma_m);
+            t += expected_norm(&sv);
+            m += expected_norm(&(sv + Matrix3::identity() * s * s));
+        }
+        let k = validate.len().max(1) as f64;
+        Bound {
+            vs_truth_mean_m: t / k,
+            vs_measured_mean_m: m / k,
+        }
+    }
+}
+
 /// The Fisher information of the estimated parameters (σ = 1 units: whitened rows).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Information {
@@ -198,22 +223,13 @@ impl Covariance {
         let n = kept.len();
         let mut jac = Matrix3xX::zeros(params.len());
         let mut js = Matrix3xX::<f64>::zeros(n);
-        let (mut t, mut m) = (0.0, 0.0);
-        for i in 0..validate.len() {
+        Bound::over_poses(validate, sigma_m, |i| {
             kin.target_jacobian(validate.joints(i), validate.target_of(i), &mut jac);
             for (c, &s) in kept.iter().enumerate() {
                 js.set_column(c, &jac.column(s));
             }
-            let sv: Matrix3<f64> = &js * &self.matrix * js.transpose();
-            let s = validate.sigma_of(i, sigma_m);
-            t += expected_norm(&sv);
-            m += expected_norm(&(sv + Matrix3::identity() * s * s));
-        }
-        let k = validate.len().max(1) as f64;
-        Bound {
-            vs_truth_mean_m: t / k,
-            vs_measured_mean_m: m / k,
-        }
+            &js * &self.matrix * js.transpose()
+        })
     }
 }
 
