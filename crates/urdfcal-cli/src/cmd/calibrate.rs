@@ -647,16 +647,7 @@ pub fn print_summary(chain: &Chain, cal: &Calibration, rep: &CalibrationReport) 
             println!("(no standard errors: with these filter settings P is not a covariance)");
         }
     }
-    let mut t = Table::new([
-        "poses",
-        "vs",
-        "before mean",
-        "before max",
-        "before std",
-        "after mean",
-        "after max",
-        "after std",
-    ]);
+    let mut t = Table::new(urdfcal::export::POSITION_ERROR_COLUMNS);
     for ba in [&rep.identify, &rep.validate].into_iter().flatten() {
         let mut row = |vs: &str,
                        b: Option<urdfcal::report::ErrorStats>,

@@ -210,21 +210,7 @@ pub fn calibration_markdown(r: &CalibrationReport) -> String {
     if rows.is_empty() {
         s.push_str("No poses: no position errors.\n");
     } else {
-        table(
-            &mut s,
-            &[
-                "poses",
-                "vs",
-                "before mean",
-                "before max",
-                "before std",
-                "after mean",
-                "after max",
-                "after std",
-            ],
-            2,
-            &rows,
-        );
+        table(&mut s, &super::POSITION_ERROR_COLUMNS, 2, &rows);
         let _ = writeln!(
             s,
             "\nNoise floor (a perfect model against the measurements): {} mm{}.",
@@ -256,19 +242,7 @@ pub fn calibration_markdown(r: &CalibrationReport) -> String {
                 ]
             })
             .collect();
-        table(
-            &mut s,
-            &[
-                "parameter",
-                "unit",
-                "nominal",
-                "estimate",
-                "change",
-                "std error",
-            ],
-            2,
-            &rows,
-        );
+        table(&mut s, &super::PARAMETER_COLUMNS, 2, &rows);
     }
     let _ = writeln!(
         s,

@@ -16,6 +16,31 @@ pub mod description;
 pub mod html;
 pub mod markdown;
 
+/// The columns of the tables of estimated parameters (the Markdown summary, the HTML
+/// pages): the values are in the unit of the second column.
+pub const PARAMETER_COLUMNS: [&str; 6] = [
+    "parameter",
+    "unit",
+    "nominal",
+    "estimate",
+    "change",
+    "std error",
+];
+
+/// The columns of the position-error tables (the Markdown summary, the CLI's
+/// `calibrate`): the poses, what they are compared with, then the mean, the largest and
+/// the standard deviation of the error before and after the calibration.
+pub const POSITION_ERROR_COLUMNS: [&str; 8] = [
+    "poses",
+    "vs",
+    "before mean",
+    "before max",
+    "before std",
+    "after mean",
+    "after max",
+    "after std",
+];
+
 pub use description::{
     property_base, property_names, xacro_properties, yaml_properties, ExportError,
 };

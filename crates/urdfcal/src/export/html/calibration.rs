@@ -288,15 +288,7 @@ fn parameters_section(p: &mut Page, r: &CalibrationReport) {
     ));
     if !rows.is_empty() {
         p.table_cols(
-            &[
-                "parameter",
-                "unit",
-                "nominal",
-                "estimate",
-                "change",
-                "std error",
-                "status",
-            ],
+            &[&crate::export::PARAMETER_COLUMNS[..], &["status"]].concat(),
             2..6,
             &rows,
         );

@@ -368,18 +368,7 @@ pub fn comparison_html(pg: &ComparisonPage<'_>) -> String {
             rows.len(),
             rep.parameters.len()
         ));
-        p.table(
-            &[
-                "parameter",
-                "unit",
-                "nominal",
-                "estimate",
-                "change",
-                "std error",
-            ],
-            2,
-            &rows,
-        );
+        p.table(&crate::export::PARAMETER_COLUMNS, 2, &rows);
         p.close();
     }
     if let Some(t) = pg.trials.filter(|t| t.len() > 1) {
