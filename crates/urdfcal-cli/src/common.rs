@@ -141,16 +141,21 @@ impl From<urdfcal::data::DataError> for CliError {
 
 pub type CliResult<T = ()> = Result<T, CliError>;
 
+/// `bytes` to the file `path`, atomically ([`write_all`] of one new output).
+pub fn write_one(path: &Path, bytes: &[u8]) -> CliResult {
+    write_all(&[Output {
+        path,
+        bytes,
+        in_place: false,
+    }])
+}
+
 /// `bytes` to `out` (atomically, as [`write_all`]) or, without `--out`, to standard
 /// output; a standard output that cannot be written (a full disk; a closed pipe is
 /// handled by SIGPIPE) is an input error, not a bug of urdfcal.
 pub fn write_or_stdout(out: Option<&Path>, bytes: &[u8]) -> CliResult {
     match out {
-        Some(path) => write_all(&[Output {
-            path,
-            bytes,
-            in_place: false,
-        }]),
+        Some(path) => write_one(path, bytes),
         None => {
             use std::io::Write;
             let mut o = std::io::stdout().lock();
@@ -220,13 +225,17 @@ pub fn parse_tool(s: &str) -> Result<[f64; 3], String> {
 }
 
 pub fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
+    parse_numbers(s, "three numbers")
+}
+
+/// `N` finite numbers separated by commas; `what` says which in the error
+/// (`"three numbers"`: "expected three numbers separated by commas, got '…'").
+pub fn parse_numbers<const N: usize>(s: &str, what: &str) -> Result<[f64; N], String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if parts.len() != 3 {
-        return Err(format!(
-            "expected three numbers separated by commas, got '{s}'"
-        ));
+    if parts.len() != N {
+        return Err(format!("expected {what} separated by commas, got '{s}'"));
     }
-    let mut v = [0.0; 3];
+    let mut v = [0.0; N];
     for (k, p) in parts.iter().enumerate() {
         v[k] = p
             .parse::<f64>()
