@@ -235,9 +235,6 @@ pub(super) fn relinearise(
         if sel.kept.is_empty() {
             break;
         }
-        if sel.kept.is_empty() {
-            break;
-        }
         let Some(pass) = fit_checked(
             &rdata,
             cal,
@@ -296,18 +293,11 @@ pub(super) fn relinearise(
             rep,
         };
         out.selection = Some(sel);
+        // Fixed after this fit: what earlier checks held, and what this one fixed.
+        let mut fixed = held.clone();
+        fixed.extend(check.fixed.iter().filter(|i| !held.contains(i)));
         held.extend(check.undetermined(registry));
-        out.fixed = Some(
-            held.iter()
-                .chain(&check.fixed)
-                .copied()
-                .fold(Vec::new(), |mut v, i| {
-                    if !v.contains(&i) {
-                        v.push(i);
-                    }
-                    v
-                }),
-        );
+        out.fixed = Some(fixed);
         out.weak = Some(check.weak);
         if change <= STEP_TOL * scale || previous_cost - fit.rep.cost <= COST_TOL * previous_cost {
             break;
