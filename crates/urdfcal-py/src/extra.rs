@@ -101,6 +101,18 @@ fn poses_dict<'py>(py: Python<'py>, p: &PoseSet) -> PyResult<Bound<'py, PyDict>>
     Ok(d)
 }
 
+/// The random robot's orientation σ: finite, 0 to 1 rad (`simulate` and `study`).
+fn check_sigma_rot(py: Python<'_>, sigma_rot: f64) -> PyResult<()> {
+    if sigma_rot.is_finite() && (0.0..=1.0).contains(&sigma_rot) {
+        return Ok(());
+    }
+    Err(option(
+        py,
+        format!("sigma_rot must be between 0 and 1 rad, got {sigma_rot}"),
+        None,
+    ))
+}
+
 /// Simulates a robot and its measurements (``urdfcal simulate``).
 ///
 /// ``scenario``: ``paper-table3`` (the paper's Baxter left arm, base -> left_wrist with the
@@ -139,13 +151,7 @@ pub fn simulate<'py>(
     ] {
         crate::options::sigma_m(py, k, v)?;
     }
-    if !(sigma_rot.is_finite() && (0.0..=1.0).contains(&sigma_rot)) {
-        return Err(option(
-            py,
-            format!("sigma_rot must be between 0 and 1 rad, got {sigma_rot}"),
-            None,
-        ));
-    }
+    check_sigma_rot(py, sigma_rot)?;
     let opts = SimOptions {
         n_identify,
         n_validate,
@@ -392,6 +398,7 @@ pub fn study<'py>(
     for (k, v) in [("noise", noise), ("sigma_pos", sigma_pos)] {
         crate::options::sigma_m(py, k, v)?;
     }
+    check_sigma_rot(py, sigma_rot)?;
     let opts = SimOptions {
         n_identify,
         n_validate,

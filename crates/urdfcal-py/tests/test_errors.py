@@ -115,6 +115,14 @@ def test_option_errors():
         urdfcal.Robot.baxter().chain(tool=(1000.0, 0.0, 0.0))
 
 
+def test_sigma_rot_is_checked_by_simulate_and_study():
+    for call in (urdfcal.simulate, urdfcal.study):
+        with pytest.raises(urdfcal.OptionError, match="sigma_rot must be between 0 and 1 rad, got 2"):
+            call(scenario="random", base="base", tip="left_wrist", sigma_rot=2.0)
+        with pytest.raises(urdfcal.OptionError, match="sigma_rot"):
+            call(scenario="random", base="base", tip="left_wrist", sigma_rot=float("nan"))
+
+
 def test_simulation_error():
     with pytest.raises(urdfcal.SimulationError) as e:
         urdfcal.simulate(base="base", tip="right_hand_link")
